@@ -1,0 +1,1 @@
+"""The vtap command line and the tools that start and supervise the node set."""

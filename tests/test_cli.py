@@ -1,0 +1,29 @@
+"""The command line a newcomer uses first: `vtap --help`, `vtap doctor`, and `make demo`."""
+import pathlib
+import subprocess
+import sys
+
+REPO = pathlib.Path(__file__).resolve().parent.parent
+VTAP = pathlib.Path(sys.prefix) / "bin" / "vtap"
+
+
+def test_help_lists_the_subcommands():
+    out = subprocess.run([str(VTAP), "--help"], capture_output=True, text=True, timeout=60)
+    assert out.returncode == 0, out.stderr
+    assert "doctor" in out.stdout and "demo" in out.stdout
+
+
+def test_doctor_passes_and_reports_versions():
+    out = subprocess.run([str(VTAP), "doctor"], capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0, out.stdout + out.stderr
+    for name in ("python", "ros", "rmw", "vtap_interfaces", "engine"):
+        line = next(line for line in out.stdout.splitlines() if f" {name} " in line)
+        assert line.startswith("ok"), line
+    assert "rmw_fastrtps_cpp" in out.stdout
+    assert "CGAL" in out.stdout
+
+
+def test_make_demo_exits_zero():
+    out = subprocess.run(["make", "--no-print-directory", "demo"], cwd=REPO, capture_output=True, text=True,
+                         timeout=900)
+    assert out.returncode == 0, out.stdout[-3000:] + out.stderr[-3000:]
