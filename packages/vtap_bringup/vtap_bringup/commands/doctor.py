@@ -35,7 +35,8 @@ def check_ros() -> Check:
     import rclpy  # noqa: F401  (imported to prove it loads)
 
     distro = os.environ.get("ROS_DISTRO", "jazzy")
-    return Check("ros", True, f"ROS 2 {distro}, rclpy {_dist_version('ros-rclpy')} (ros-jazzy-rclpy {_dist_version('ros-jazzy-rclpy')})")
+    versions = f"rclpy {_dist_version('ros-rclpy')} (ros-jazzy-rclpy {_dist_version('ros-jazzy-rclpy')})"
+    return Check("ros", True, f"ROS 2 {distro}, {versions}")
 
 
 def check_rmw() -> Check:
@@ -50,7 +51,8 @@ def check_rmw() -> Check:
         rmw = get_rmw_implementation_identifier()
     finally:
         rclpy.shutdown(context=context)
-    return Check("rmw", True, f"{rmw} {_dist_version('ros-rmw-fastrtps-cpp')}, Fast DDS {_dist_version('ros-fastrtps')}")
+    versions = f"{_dist_version('ros-rmw-fastrtps-cpp')}, Fast DDS {_dist_version('ros-fastrtps')}"
+    return Check("rmw", True, f"{rmw} {versions}")
 
 
 def check_interfaces() -> Check:
