@@ -64,7 +64,7 @@ $(STAMPS)/interfaces: $(STAMPS)/venv $(INTERFACE_SOURCES)
 #    The same build also compiles the C++ unit tests that `make test` runs with ctest.
 $(STAMPS)/engine: $(STAMPS)/venv $(ENGINE_SOURCES)
 	CMAKE_BUILD_PARALLEL_LEVEL=$(JOBS) $(PIP) install --quiet --disable-pip-version-check --no-build-isolation --no-deps \
-	  -Cbuild-dir=build/engine -Ccmake.define.VTAP_ENGINE_TESTS=ON ./engine
+	  -Cbuild-dir=$(ROOT)/build/engine -Ccmake.define.VTAP_ENGINE_TESTS=ON ./engine
 	@touch $@
 
 # 5. The ROS 2 Python packages (ament_python layout) and the `vtap` command.

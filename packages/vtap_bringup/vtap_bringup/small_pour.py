@@ -59,7 +59,7 @@ def run_small_pour(grains: int, seed: int) -> int:
     level_m = measure.free_surface_level_m(pos, radii, CYLINDER_RADIUS_M)
     mass_kg = float(np.sum(world.masses))
     bulk = measure.bulk_packing_fraction(pos, radii, CYLINDER_RADIUS_M, wall_gap_m=2 * mean_d, bottom_gap_m=2 * mean_d,
-                                         top_gap_m=2 * mean_d, free_surface_m=level_m)
+                                         top_gap_m=2 * mean_d, free_surface_z_m=level_m)
     edges = np.arange(0.0, level_m + 2e-3, 2e-3)
     profile = world.packing_profile(edges, CYLINDER_RADIUS_M)
     stats = world.detector_stats()
