@@ -1,0 +1,77 @@
+# vtap engine: C++17 DEM library (vtap_core), pybind11 module vtap_engine._core, GoogleTest suite.
+# The version lives only here; pyproject.toml reads it with scikit-build-core's regex provider.
+cmake_minimum_required(VERSION 3.20)
+project(vtap_engine VERSION 0.1.0 LANGUAGES CXX)
+
+option(VTAP_ENGINE_TESTS "Build the GoogleTest suite (tests/cpp)" OFF)
+option(VTAP_ENGINE_BENCH "Build the C++ micro-benchmarks (bench/*.cpp)" OFF)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+# -O2, no -ffast-math: CGAL's filtered predicates rely on IEEE semantics (exactness of the triangulation).
+set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG -DCGAL_NDEBUG")
+set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O2 -g -DNDEBUG -DCGAL_NDEBUG")
+
+# CGAL must not override our build type / flags.
+set(CGAL_DO_NOT_WARN_ABOUT_CMAKE_BUILD_TYPE TRUE)
+set(CGAL_DATA_DIR ".")
+find_package(CGAL REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(Python 3.11 REQUIRED COMPONENTS Interpreter Development.Module)
+
+# pybind11 from the venv of the interpreter that builds us (no build isolation).
+if(NOT pybind11_DIR)
+  execute_process(COMMAND "${Python_EXECUTABLE}" -m pybind11 --cmakedir
+                  OUTPUT_VARIABLE _pybind11_dir OUTPUT_STRIP_TRAILING_WHITESPACE RESULT_VARIABLE _pybind11_rc)
+  if(_pybind11_rc EQUAL 0)
+    set(pybind11_DIR "${_pybind11_dir}")
+  endif()
+endif()
+find_package(pybind11 CONFIG REQUIRED)
+
+# ---- core library ----------------------------------------------------------------------------------------------
+file(GLOB VTAP_CORE_SOURCES CONFIGURE_DEPENDS
+     "${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp" "${CMAKE_CURRENT_SOURCE_DIR}/src/*/*.cpp")
+add_library(vtap_core STATIC ${VTAP_CORE_SOURCES})
+target_include_directories(vtap_core PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/include")
+target_link_libraries(vtap_core PUBLIC CGAL::CGAL Eigen3::Eigen OpenMP::OpenMP_CXX)
+target_compile_options(vtap_core PRIVATE -Wall -Wextra)
+target_compile_definitions(vtap_core PUBLIC VTAP_ENGINE_VERSION="${PROJECT_VERSION}")
+
+# ---- Python module ---------------------------------------------------------------------------------------------
+file(GLOB VTAP_BINDING_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/bindings/*.cpp")
+pybind11_add_module(_core MODULE ${VTAP_BINDING_SOURCES})
+target_include_directories(_core PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/bindings")
+target_link_libraries(_core PRIVATE vtap_core)
+install(TARGETS _core LIBRARY DESTINATION vtap_engine)
+
+# ---- tests -----------------------------------------------------------------------------------------------------
+if(VTAP_ENGINE_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  file(GLOB VTAP_TEST_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/tests/cpp/*.cpp")
+  if(VTAP_TEST_SOURCES)
+    add_executable(vtap_engine_tests ${VTAP_TEST_SOURCES})
+    target_link_libraries(vtap_engine_tests PRIVATE vtap_core GTest::gtest GTest::gtest_main)
+    # PRE_TEST: list the tests when ctest runs, not at build time (keeps the pip build from running test binaries).
+    gtest_discover_tests(vtap_engine_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60)
+  endif()
+endif()
+
+# ---- benchmarks (optional) -------------------------------------------------------------------------------------
+if(VTAP_ENGINE_BENCH)
+  find_package(benchmark REQUIRED)
+  file(GLOB VTAP_BENCH_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp")
+  foreach(_src ${VTAP_BENCH_SOURCES})
+    get_filename_component(_name "${_src}" NAME_WE)
+    add_executable(${_name} "${_src}")
+    target_link_libraries(${_name} PRIVATE vtap_core benchmark::benchmark benchmark::benchmark_main)
+  endforeach()
+endif()

@@ -1,0 +1,181 @@
+"""Engine benchmark: settled dense beds, ns per particle-step, detector costs, memory per grain.
+
+    .venv/bin/python engine/bench/bench_engine.py [--quick] [--steps N] [--cache DIR]
+
+Beds (Hertz-Mindlin with history, e = 0.5, mu = 0.5, E = 5e6 Pa (trimodal 2e7), 2500 kg/m^3, closed cylinder):
+  mono     2 mm grains; 1e4 grains in a 36 mm cylinder (the peers' P1), 1e5 in a 76 mm one
+  trimodal 35:5:1 diameters (3.5 / 0.5 / 0.1 mm) at 70:20:10 by mass (~98 % fines by count); the cylinder is sized
+           so the bed is about one cylinder diameter tall
+--quick: only the 1e4 beds and fewer steps. Beds are poured once and cached (checkpoints) under build/bench-cache/;
+pouring is the slow part (the trimodal bed's step is set by the 0.1 mm fines).
+Each measurement runs in a fresh subprocess so the RSS delta (after loading and stepping, minus a bare interpreter
+with vtap_engine imported) is the world's own memory.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+DEFAULT_CACHE = HERE.parent.parent / "build" / "bench-cache"
+
+MATERIAL = dict(density_kgpm3=2500.0, youngs_modulus_pa=5e6, poisson_ratio=0.3, restitution=0.5, friction=0.5)
+# The 0.1 mm fines of the trimodal mix overlap more than 0.1 r on landing at E = 5e6 Pa: stiffer there.
+YOUNGS_MODULUS_PA = {"mono": 5e6, "trimodal": 2e7}
+
+
+def rss_bytes() -> int:
+    with open("/proc/self/statm") as f:
+        return int(f.read().split()[1]) * os.sysconf("SC_PAGE_SIZE")
+
+
+def bed_geometry(kind: str, n: int) -> tuple[float, object]:
+    """(cylinder radius, psd spec) for a bed of n grains."""
+    from vtap_engine import psd
+
+    if kind == "mono":
+        spec = psd.Multimodal(diameters_m=[2e-3], mass_fractions=[1.0])
+        radius = 0.018 if n <= 20000 else 0.038
+        return radius, spec
+    spec = psd.Multimodal(diameters_m=[3.5e-3, 0.5e-3, 0.1e-3], mass_fractions=[70, 20, 10])
+    # solid volume of n grains, bed about one diameter tall at a packing fraction of ~0.65
+    solid = n * math.pi / 6 * spec.moment(3)
+    radius = (solid / (0.65 * 2 * math.pi)) ** (1 / 3)
+    return max(radius, 2.5e-3), spec
+
+
+def pour(kind: str, n: int, path: Path, budget_s: float, threads: int) -> None:
+    """Pour (or, if a cached unsettled bed exists, keep settling it) for at most budget_s of wall time."""
+    import vtap_engine as ve
+    from vtap_engine import insertion
+
+    radius, spec = bed_geometry(kind, n)
+    if path.exists():
+        w = ve.World.load(str(path))
+        w.threads = threads
+    else:
+        w = ve.World(contact_model="hertz_mindlin", seed=7, threads=threads)
+        m = w.add_material(**dict(MATERIAL, youngs_modulus_pa=YOUNGS_MODULUS_PA[kind]))
+        w.add_cylinder(radius_m=radius, z_bottom_m=0.0, height_m=1.0, closed_bottom=True, material=m)
+        diameters = spec.sample_diameters_m(count=n, seed=3)
+        radii = 0.5 * diameters
+        height = insertion.region_height_for(radii, radius, packing_fraction=0.3)
+        xyz = insertion.place_without_overlap(radii, insertion.CylinderRegion(radius, 0.0, height), seed=4)
+        w.add_spheres(xyz, radii, material=m)
+        w.dt_s = w.critical_dt_s()
+        if kind == "trimodal":
+            # A 3.5 mm grain landing on a 0.1 mm fine squeezes it by ~r_fine at these moduli (m* ~ the big grain's
+            # mass): the default blow-up guard (0.1 r) would stop the pour. The benchmark is about cost, not that.
+            w.max_overlap_ratio = 1.0
+    grain_ke = 0.5 * float(w.masses.mean()) * 1e-3**2  # mean grain at 1 mm/s
+    t0 = time.time()
+    settled = False
+    while time.time() - t0 < budget_s:
+        w.step(2000)
+        if w.kinetic_energy_j() / w.n_particles < grain_ke:
+            settled = True
+            break
+    path.parent.mkdir(parents=True, exist_ok=True)
+    w.save(str(path))
+    meta = dict(kind=kind, n=n, settled=settled, sim_time_s=w.time_s, wall_s=time.time() - t0, dt_s=w.dt_s,
+                cylinder_radius_m=radius)
+    path.with_suffix(".json").write_text(json.dumps(meta))
+    print(f"  poured {kind} {n}: settled={settled} after {w.time_s:.3f} s simulated, {time.time() - t0:.0f} s wall",
+          flush=True)
+
+
+def measure(path: str, threads: int, steps: int) -> dict:
+    """Runs in a subprocess: load the bed, step, report."""
+    import vtap_engine as ve
+
+    base = rss_bytes()
+    w = ve.World.load(path)
+    w.threads = threads
+    w.step(20)  # warm-up: first build, first force evaluation
+    s0 = w.detector_stats()
+    t0 = time.perf_counter()
+    w.step(steps)
+    wall = time.perf_counter() - t0
+    s1 = w.detector_stats()
+    rebuilds = s1["rebuilds"] - s0["rebuilds"]
+    n = w.n_particles
+    return dict(
+        ns_per_particle_step=wall / (steps * n) * 1e9,
+        build_s_per_rebuild=(s1["build_s"] - s0["build_s"]) / rebuilds if rebuilds else float("nan"),
+        extract_s_per_rebuild=(s1["extract_s"] - s0["extract_s"]) / rebuilds if rebuilds else float("nan"),
+        rebuilds_per_1000=1000.0 * rebuilds / steps,
+        bytes_per_particle=(rss_bytes() - base) / n,
+        contacts_per_grain=w.coordination_number(),
+        candidates_per_grain=s1["candidates_per_grain"],
+        n=n, dt_s=w.dt_s)
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--quick", action="store_true", help="only the 1e4 beds, fewer steps")
+    ap.add_argument("--steps", type=int, default=None, help="measured steps per run")
+    ap.add_argument("--cache", type=Path, default=DEFAULT_CACHE)
+    ap.add_argument("--pour-budget-s", type=float, default=None, help="wall-clock budget per bed pour")
+    ap.add_argument("--kinds", default="mono,trimodal")
+    ap.add_argument("--pour-threads", type=int, default=1,
+                    help="threads while pouring (default 1: safe on a shared machine; 0 = all cores)")
+    ap.add_argument("--resume", action="store_true", help="keep settling cached beds that are not settled yet")
+    ap.add_argument("--pour-only", action="store_true", help="only pour / settle the beds, measure nothing")
+    ap.add_argument("--omp-passive", action="store_true",
+                    help="force OMP_WAIT_POLICY=PASSIVE (vtap_engine's default unless the variable is set; "
+                         "run with OMP_WAIT_POLICY=ACTIVE to measure spinning threads)")
+    ap.add_argument("--_measure", nargs=3, help=argparse.SUPPRESS)
+    args = ap.parse_args()
+    if args._measure:
+        path, threads, steps = args._measure
+        print(json.dumps(measure(path, int(threads), int(steps))))
+        return
+
+    sizes = [10_000] if args.quick else [10_000, 100_000]
+    steps = args.steps or (500 if args.quick else 2000)
+    budget = args.pour_budget_s or (300.0 if args.quick else 3600.0)
+    rows = []
+    for kind in args.kinds.split(","):
+        for n in sizes:
+            path = args.cache / f"{kind}_{n}.vtap"
+            meta_path = path.with_suffix(".json")
+            if not path.exists() or (args.resume and not json.loads(meta_path.read_text())["settled"]):
+                print(f"pouring {kind} bed of {n} grains (cached at {path}) ...", flush=True)
+                pour(kind, n, path, budget, args.pour_threads)
+            meta = json.loads(meta_path.read_text())
+            if args.pour_only:
+                continue
+            for threads in (1, 2):
+                env = dict(os.environ)
+                if args.omp_passive:
+                    env["OMP_WAIT_POLICY"] = "PASSIVE"
+                out = subprocess.run([sys.executable, __file__, "--_measure", str(path), str(threads), str(steps)],
+                                     capture_output=True, text=True, check=True, env=env)
+                r = json.loads(out.stdout.strip().splitlines()[-1])
+                r.update(kind=kind, threads=threads, settled=meta["settled"])
+                rows.append(r)
+                print(f"  {kind} {n} threads={threads}: {r['ns_per_particle_step']:.0f} ns/particle-step", flush=True)
+
+    print()
+    print(f"{'bed':<9} {'grains':>7} {'thr':>3} {'ns/p-step':>9} {'build ms':>9} {'extract ms':>10} "
+          f"{'rebuild/1k':>10} {'B/grain':>8} {'Z':>5} {'cand/g':>6} {'dt s':>8} settled")
+    for r in rows:
+        print(f"{r['kind']:<9} {r['n']:>7} {r['threads']:>3} {r['ns_per_particle_step']:>9.0f} "
+              f"{1e3 * r['build_s_per_rebuild']:>9.1f} {1e3 * r['extract_s_per_rebuild']:>10.1f} "
+              f"{r['rebuilds_per_1000']:>10.1f} {r['bytes_per_particle']:>8.0f} {r['contacts_per_grain']:>5.2f} "
+              f"{r['candidates_per_grain']:>6.2f} {r['dt_s']:>8.2g} {r['settled']}")
+    print(f"({steps} measured steps per run after 20 warm-up steps; build / extract: mean per rebuild; "
+          "B/grain: RSS delta / N; Z: contacts per grain; OMP_WAIT_POLICY="
+          f"{'PASSIVE' if args.omp_passive else os.environ.get('OMP_WAIT_POLICY', 'PASSIVE (vtap_engine default)')}; "
+          f"load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} CPUs)")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,115 @@
+// Contact detection by a regular (weighted Delaunay) triangulation of the grain centres, weight = radius².
+//
+// Why a regular triangulation: two spheres can only touch across a face of their power cells, i.e. touching pairs
+// are edges of the regular triangulation (except in degenerate configurations handled below). Unlike a cell list,
+// its cost does not depend on the size ratio (35:5:1 mixes put hundreds of fines in one cell of the largest size).
+//
+// What one build produces: ONE flat, sorted (i < j) list of candidate pairs, taken from the finite edges and kept
+// only if their gap |ci − cj| − ri − rj at build time is below 2 × displacement_budget. Between builds every grain's
+// displacement relative to the common translation stays ≤ displacement_budget (that is the rebuild trigger), so any
+// pair's centre distance changes by at most 2 × budget: a pair whose gap was ≥ 2 × budget cannot touch before the
+// next build. Testing the stored list costs tens of ns per grain; re-walking CGAL's structure would cost µs.
+// Extraction walks CGAL's finite-cell container once (each cell's six edges, gap-filtered on the spot) and removes
+// the duplicates (an edge is shared by ~5 cells) with a counting sort by first index: a linear pass with no
+// per-vertex neighbourhood search. Measured here: ~0.2 × the build time (CGAL's edge iterator or a vertex-by-vertex
+// adjacency walk cost about one build, performance-facts.md).
+//
+// Hidden vertices: a weighted point whose power cell is empty is not a vertex of the triangulation. Its contacts are
+// not edges. (A grain p can only be hidden if it loses even at its own centre, i.e. some grain q has
+// |p − q|² < r_q² − r_p²: p's centre lies inside q and their overlap exceeds r_p. So a state that passes the world's
+// overlap check, max_overlap_ratio < 1, has none; they arise from overlapping initial placements or coincident
+// grains — the fallback keeps detection exact there too.) After every build the detector marks which grains are
+// vertices (via the vertex info); each unmarked ("hidden") grain gets every grain within reach (gap < 2 × budget)
+// as a candidate by an exact brute-force search (O(N) each; they are ~1 per 50k grains in 35:5:1 packings).
+//
+// Rebuild policy: rebuild when max_i |d_i − T| > displacement_budget = rebuild_fraction × r_min, where d_i is grain
+// i's displacement since the last build and T the common translation since then (the world passes the rigid
+// container displacement: a rigid translation of all grains leaves the regular triangulation unchanged, so a bed
+// riding on the tapping plate must not trigger rebuilds). With the default fraction 0.1 any pair's relative
+// displacement stays < 0.2 r_min, the stale-triangulation margin measured safe (no missed contact; notes,
+// performance-facts.md). The margin is empirical for mixed sizes: the oracle test (tests/cpp/test_contact_detector_oracle.cpp)
+// checks it against an independent search on a dense polydisperse bed at every step. Also rebuild when grains are
+// added or removed (the caller calls invalidate(), and a changed count forces a build).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "vtap/vec3.hpp"
+
+namespace vtap {
+
+struct CandidatePair {
+    std::uint32_t i;  // i < j
+    std::uint32_t j;
+    bool operator==(const CandidatePair& o) const { return i == o.i && j == o.j; }
+    bool operator<(const CandidatePair& o) const { return i < o.i || (i == o.i && j < o.j); }
+};
+
+struct DetectorPolicy {
+    // displacement budget = rebuild_fraction × smallest radius (see the header comment for why 0.1).
+    double rebuild_fraction = 0.1;
+    void validate() const;
+};
+
+struct DetectorStats {
+    std::uint64_t rebuilds = 0;
+    std::uint64_t steps_since_rebuild = 0;
+    double build_s = 0.0;    // total wall time in triangulation builds
+    double extract_s = 0.0;  // total wall time extracting / filtering pairs (incl. hidden-vertex search)
+    std::size_t candidates = 0;         // pairs in the current list
+    std::size_t hidden_last_build = 0;  // grains that were not vertices of the last triangulation
+    std::size_t hidden_total = 0;       // summed over all builds
+    double candidates_per_grain(std::size_t n) const { return n ? double(candidates) / double(n) : 0.0; }
+};
+
+class ContactDetector {
+public:
+    explicit ContactDetector(DetectorPolicy policy = {});
+
+    const DetectorPolicy& policy() const { return policy_; }
+    void set_policy(const DetectorPolicy& p);
+
+    // OpenMP threads for the per-step displacement check (the world passes its own count; 0 = OpenMP default).
+    void set_threads(int threads) { threads_ = threads; }
+
+    // Forces the next update() to rebuild (grains added / removed, radii changed, state loaded).
+    void invalidate() { valid_ = false; }
+
+    // Call once per step with the current centres; common_translation_m is the container's total displacement
+    // (any frame: only its change since the last build is used). Rebuilds when the policy says so.
+    // Returns true when a build happened. Positions must be finite (the world checks before calling).
+    bool update(const double* xyz, const double* radii, std::size_t n, const Vec3& common_translation_m);
+
+    // Same, for a caller that already measured max_i |d_i - T|^2 while moving the grains (saves a pass over them):
+    // worst_displacement_sq must be computed against reference_xyz() and reference_translation_m().
+    bool update_with_displacement(double worst_displacement_sq, const double* xyz, const double* radii, std::size_t n,
+                                  const Vec3& common_translation_m);
+    bool valid_for(std::size_t n) const { return valid_ && reference_xyz_.size() == 3 * n; }
+    const double* reference_xyz() const { return reference_xyz_.data(); }
+    const Vec3& reference_translation_m() const { return reference_translation_; }
+
+    // Always rebuild now.
+    void rebuild(const double* xyz, const double* radii, std::size_t n, const Vec3& common_translation_m);
+
+    const std::vector<CandidatePair>& pairs() const { return pairs_; }
+    const std::vector<std::uint32_t>& hidden_last_build() const { return hidden_; }
+    const DetectorStats& stats() const { return stats_; }
+    double displacement_budget_m() const { return budget_m_; }
+
+private:
+    bool needs_rebuild(const double* xyz, std::size_t n, const Vec3& translation) const;
+
+    DetectorPolicy policy_;
+    int threads_ = 0;
+    bool valid_ = false;
+    std::vector<double> reference_xyz_;  // centres at the last build
+    Vec3 reference_translation_ = Vec3::Zero();
+    double budget_m_ = 0.0;
+    std::vector<CandidatePair> pairs_;
+    std::vector<std::uint32_t> hidden_;
+    DetectorStats stats_;
+};
+
+}  // namespace vtap

@@ -1,0 +1,214 @@
+"""World state: checkpoint round trip, thread-count invariance, blow-up handling, input validation."""
+
+import math
+import struct
+
+import numpy as np
+import pytest
+
+import vtap_engine as ve
+
+R = 1e-3
+
+
+def dense_lattice_world(threads=1, n_side=10, model="hertz_mindlin", seed=3):
+    """n_side^3 grains (radii 0.95-1.05 mm) on a jittered cubic lattice, each slightly pressed against its neighbours
+    (dense from the first step: ~6 contacts per grain), in a closed cylinder, under gravity; plus a tap trajectory
+    and a flux plane so every part of the state is in play."""
+    rng = np.random.default_rng(seed)
+    w = ve.World(contact_model=model, gravity_mps2=(0, 0, -9.81), seed=seed, threads=threads)
+    m = w.add_material(density_kgpm3=2500.0, youngs_modulus_pa=1e7, poisson_ratio=0.3, restitution=0.6,
+                       friction=0.5, rolling_friction=0.01)
+    spacing = 2.0 * R
+    idx = np.stack(np.meshgrid(*[np.arange(n_side)] * 3, indexing="ij"), -1).reshape(-1, 3)
+    xyz = (idx - (n_side - 1) / 2) * spacing
+    xyz[:, 2] += (n_side - 1) / 2 * spacing + R  # bottom layer resting on the floor z = 0
+    xyz += rng.uniform(-0.0005 * R, 0.0005 * R, xyz.shape)
+    radii = R * rng.uniform(1.001, 1.003, len(xyz))
+    # the cylinder touches the lattice's corner columns; the closed bottom and an extra plane both carry the floor
+    w.add_cylinder(radius_m=(n_side - 1) / 2 * spacing * math.sqrt(2) + R, z_bottom_m=0.0, height_m=0.1,
+                   closed_bottom=True, material=m)
+    w.add_plane(point_m=(0, 0, 0.0), normal=(0, 0, 1), material=m)
+    w.add_spheres(xyz, radii, material=m, velocities_mps=rng.normal(0, 0.01, xyz.shape))
+    w.set_container_trajectory([0.0, 0.002, 0.004], [0.0, 0.0003, 0.0], [0.0, 0.0, -0.1])
+    w.add_flux_plane(z_m=0.01)
+    w.dt_s = 0.5 * w.critical_dt_s()
+    return w
+
+
+def state(w):
+    return dict(x=w.positions.copy(), v=w.velocities.copy(), omega=w.angular_velocities.copy(), t=w.time_s,
+                steps=w.step_count, flux=(w.flux_count(), w.flux_mass_kg()), contacts=w.contacts(),
+                walls=w.wall_contacts())
+
+
+def assert_identical(a, b):
+    for key in ("x", "v", "omega"):
+        assert np.array_equal(a[key], b[key]), key
+    assert a["t"] == b["t"] and a["steps"] == b["steps"] and a["flux"] == b["flux"]
+    for d in ("contacts", "walls"):
+        for k in a[d]:
+            assert np.array_equal(a[d][k], b[d][k]), (d, k)
+
+
+# Exact equality is the requirement: the per-pair results are summed per grain in a fixed order.
+def test_thread_count_invariance_bit_identical():
+    w1 = dense_lattice_world(threads=1)
+    w2 = dense_lattice_world(threads=2)
+    w1.step(100)
+    w2.step(100)
+    assert w1.coordination_number() > 3.0  # the bed is dense: the test exercises the pair summation
+    assert len(w1.wall_contacts()["particle"]) > 50
+    assert_identical(state(w1), state(w2))
+    w1.step(200)
+    w2.step(200)
+    assert_identical(state(w1), state(w2))
+
+
+def test_checkpoint_continuation_is_bit_identical(tmp_path):
+    w = dense_lattice_world()
+    w.step(200)
+    path = tmp_path / "bed.vtap"
+    w.save(str(path))
+    w.step(400)  # crosses rebuilds and the container motion
+    reference = state(w)
+
+    loaded = ve.World.load(str(path))
+    assert isinstance(loaded, ve.World) and type(loaded) is ve.World  # the Python subclass, not _core.World
+    assert loaded.step_count == 200 and loaded.n_particles == w.n_particles
+    assert loaded.dt_s == w.dt_s and loaded.gravity_mps2 == w.gravity_mps2
+    loaded.step(400)
+    assert_identical(reference, state(loaded))
+    # the RNG state travels too
+    assert w._draw_seed() == loaded._draw_seed()
+
+
+def test_checkpoint_rejects_other_versions_and_garbage(tmp_path):
+    w = dense_lattice_world(n_side=3)
+    path = tmp_path / "w.vtap"
+    w.save(str(path))
+    data = bytearray(path.read_bytes())
+    assert data[:8] == b"VTAPWRLD"
+    bad_version = tmp_path / "v99.vtap"
+    bad_version.write_bytes(bytes(data[:8]) + struct.pack("<I", 99) + bytes(data[12:]))
+    with pytest.raises(ValueError, match="version 99"):
+        ve.World.load(str(bad_version))
+    not_a_checkpoint = tmp_path / "junk.vtap"
+    not_a_checkpoint.write_bytes(b"hello world, not a checkpoint")
+    with pytest.raises(ValueError, match="not a vtap world checkpoint"):
+        ve.World.load(str(not_a_checkpoint))
+    truncated = tmp_path / "short.vtap"
+    truncated.write_bytes(bytes(data[: len(data) // 2]))
+    with pytest.raises(ValueError, match="truncated|corrupt"):
+        ve.World.load(str(truncated))
+
+
+def test_blow_up_raises_and_rolls_back():
+    w = ve.World(contact_model="linear", gravity_mps2=(0, 0, 0), seed=1, threads=1)
+    m = w.add_material(density_kgpm3=2500.0, youngs_modulus_pa=1e7, poisson_ratio=0.3, restitution=0.5,
+                       friction=0.5)
+    w.add_sphere((0, 0, 0), R, material=m)
+    w.add_sphere((2.05 * R, 0, 0), R, material=m, velocity_mps=(-50.0, 0, 0))  # far too fast for this stiffness
+    w.dt_s = 0.5 * w.critical_dt_s()
+    with pytest.raises(ve.BlowUpError) as info:
+        w.step(10000)
+    err = info.value
+    assert isinstance(err, RuntimeError)
+    assert "overlap of particles 0 and 1" in str(err) and "max_overlap_ratio" in str(err)
+    assert err.particle == 0 and err.value > 0.1 and err.time_s > 0
+    # rolled back to the last good step: consistent and finite, time before the failing step
+    assert w.time_s < err.time_s
+    assert np.all(np.isfinite(w.positions)) and w.step_count == round(w.time_s / w.dt_s)
+    gap = np.linalg.norm(w.positions[1] - w.positions[0]) - 2 * R
+    assert -gap <= 0.1 * R
+    # the restored state is usable: slow the grain down and carry on
+    w.velocities[1] = (-0.1, 0.0, 0.0)
+    w.step(200)
+    assert np.all(np.isfinite(w.positions)) and w.time_s > err.time_s
+
+
+def test_non_finite_velocity_is_reported():
+    w = ve.World(contact_model="hertz_mindlin", seed=1, threads=1)
+    m = w.add_material(density_kgpm3=2500.0, youngs_modulus_pa=1e7, poisson_ratio=0.3, restitution=0.5,
+                       friction=0.5)
+    w.add_sphere((0, 0, 0), R, material=m)
+    w.add_sphere((0, 0, 0.01), R, material=m)
+    w.dt_s = 0.5 * w.critical_dt_s()
+    w.step(10)
+    w.velocities[1, 2] = np.nan  # the velocity view is writeable
+    before = w.time_s
+    with pytest.raises(ve.BlowUpError, match="non-finite position of particle 1"):
+        w.step(5)
+    assert w.time_s == before
+
+
+def new_world():
+    w = ve.World(contact_model="hertz_mindlin", seed=1)
+    m = w.add_material(density_kgpm3=2500.0, youngs_modulus_pa=1e8, poisson_ratio=0.3, restitution=0.5,
+                       friction=0.5)
+    return w, m
+
+
+def test_bad_input_raises_value_error_naming_the_field():
+    with pytest.raises(ValueError, match="contact model 'hooke'"):
+        ve.World(contact_model="hooke")
+    with pytest.raises(ValueError, match="threads"):
+        ve.World(threads=-1)
+    w, m = new_world()
+    with pytest.raises(ValueError, match="poisson_ratio"):
+        w.add_material(density_kgpm3=2500.0, youngs_modulus_pa=1e8, poisson_ratio=0.7, restitution=0.5, friction=0.5)
+    with pytest.raises(ValueError, match="restitution"):
+        w.add_material(density_kgpm3=2500.0, youngs_modulus_pa=1e8, poisson_ratio=0.3, restitution=0.0, friction=0.5)
+    with pytest.raises(ValueError, match="density_kgpm3"):
+        w.add_material(density_kgpm3=-1.0, youngs_modulus_pa=1e8, poisson_ratio=0.3, restitution=0.5, friction=0.5)
+    with pytest.raises(ValueError, match="radius_m"):
+        w.add_sphere((0, 0, 0), -1e-3, material=m)
+    with pytest.raises(ValueError, match="position_m"):
+        w.add_sphere((0, float("nan"), 0), 1e-3, material=m)
+    with pytest.raises(ValueError, match="material"):
+        w.add_sphere((0, 0, 0), 1e-3, material=7)
+    with pytest.raises(ValueError, match=r"radii_m\[1\]"):
+        w.add_spheres(np.zeros((2, 3)), np.array([1e-3, 0.0]), material=m)
+    with pytest.raises(ValueError, match="positions_m"):
+        w.add_spheres(np.zeros((2, 2)), np.array([1e-3, 1e-3]), material=m)
+    assert w.n_particles == 0  # nothing half-added
+    with pytest.raises(ValueError, match="n_particles = 0"):
+        w.critical_dt_s()
+    w.add_sphere((0, 0, 0), 1e-3, material=m)
+    with pytest.raises(ValueError, match="dt_s = 0 is not set"):
+        w.step(1)
+    limit = w.critical_dt_s()
+    with pytest.raises(ValueError, match="dt_s = .*critical_dt_s"):
+        w.dt_s = 2 * limit
+    with pytest.raises(ValueError, match="dt_s"):
+        w.dt_s = -1.0
+    w.dt_s = limit  # at the limit is accepted
+    with pytest.raises(ValueError, match="gravity_mps2"):
+        w.gravity_mps2 = (0, float("inf"), 0)
+    with pytest.raises(ValueError, match="max_overlap_ratio"):
+        w.max_overlap_ratio = 0.0
+    with pytest.raises(ValueError, match="rebuild_fraction"):
+        w.rebuild_fraction = 2.0
+    with pytest.raises(ValueError, match="t_s"):
+        w.set_container_trajectory([0.0, 0.0], [0.0, 0.0], [0.0, 0.0])
+    with pytest.raises(ValueError):
+        w.add_cylinder(radius_m=-0.01, z_bottom_m=0.0, height_m=0.1, material=m)
+    # a smaller grain added later lowers the limit: stepping with the old dt is refused
+    w.add_sphere((0.01, 0, 0), 0.2e-3, material=m)
+    with pytest.raises(ValueError, match="above the stable limit"):
+        w.step(1)
+
+
+def test_numpy_views_share_memory_and_keep_the_world_alive():
+    w, m = new_world()
+    w.add_spheres(np.array([[0, 0, 0], [0.01, 0, 0]]), np.array([1e-3, 2e-3]), material=m, species=4)
+    pos = w.positions
+    assert pos.shape == (2, 3) and not pos.flags.writeable
+    assert np.shares_memory(pos, w.positions)
+    assert list(w.species) == [4, 4] and w.radii[1] == 2e-3
+    assert w.masses[1] == pytest.approx(2500.0 * 4 / 3 * math.pi * 8e-9)
+    v = w.velocities
+    v[0, 0] = 1.5
+    assert w.velocities[0, 0] == 1.5
+    del w
+    assert pos[1, 0] == 0.01  # the view holds a reference to the world
