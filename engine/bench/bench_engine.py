@@ -100,6 +100,9 @@ def measure(path: str, threads: int, steps: int) -> dict:
     w.threads = threads
     w.step(20)  # warm-up: first build, first force evaluation
     s0 = w.detector_stats()
+    # A settled bed may not rebuild in the measured window: then report the warm-up's build (one full build of
+    # the loaded bed), so that the triangulation cost is always measured.
+    first_build_s, first_extract_s, first_rebuilds = s0["build_s"], s0["extract_s"], s0["rebuilds"]
     t0 = time.perf_counter()
     w.step(steps)
     wall = time.perf_counter() - t0
@@ -108,8 +111,10 @@ def measure(path: str, threads: int, steps: int) -> dict:
     n = w.n_particles
     return dict(
         ns_per_particle_step=wall / (steps * n) * 1e9,
-        build_s_per_rebuild=(s1["build_s"] - s0["build_s"]) / rebuilds if rebuilds else float("nan"),
-        extract_s_per_rebuild=(s1["extract_s"] - s0["extract_s"]) / rebuilds if rebuilds else float("nan"),
+        build_s_per_rebuild=((s1["build_s"] - s0["build_s"]) / rebuilds if rebuilds
+                             else first_build_s / max(first_rebuilds, 1)),
+        extract_s_per_rebuild=((s1["extract_s"] - s0["extract_s"]) / rebuilds if rebuilds
+                               else first_extract_s / max(first_rebuilds, 1)),
         rebuilds_per_1000=1000.0 * rebuilds / steps,
         bytes_per_particle=(rss_bytes() - base) / n,
         contacts_per_grain=w.coordination_number(),
@@ -171,7 +176,8 @@ def main() -> None:
               f"{1e3 * r['build_s_per_rebuild']:>9.1f} {1e3 * r['extract_s_per_rebuild']:>10.1f} "
               f"{r['rebuilds_per_1000']:>10.1f} {r['bytes_per_particle']:>8.0f} {r['contacts_per_grain']:>5.2f} "
               f"{r['candidates_per_grain']:>6.2f} {r['dt_s']:>8.2g} {r['settled']}")
-    print(f"({steps} measured steps per run after 20 warm-up steps; build / extract: mean per rebuild; "
+    print(f"({steps} measured steps per run after 20 warm-up steps; build / extract: mean per rebuild "
+          "(the warm-up's first build when none happened while measuring); "
           "B/grain: RSS delta / N; Z: contacts per grain; OMP_WAIT_POLICY="
           f"{'PASSIVE' if args.omp_passive else os.environ.get('OMP_WAIT_POLICY', 'PASSIVE (vtap_engine default)')}; "
           f"load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} CPUs)")

@@ -4,6 +4,7 @@ Grains of 2 ± 0.2 mm (glass-like, softened so that a 2-core machine finishes in
 overlap in a tall column inside a 24 mm cylinder (D/d = 12), fall under gravity and settle; then the bed is read
 like a graduated cylinder (free-surface level, apparent density) and measured exactly (bulk and per-layer packing).
 """
+import sys
 import time
 
 import numpy as np
@@ -13,6 +14,8 @@ CYLINDER_RADIUS_M = 0.012
 CYLINDER_HEIGHT_M = 0.12
 GRAIN_DENSITY_KGPM3 = 2500.0
 SETTLED_KINETIC_ENERGY_PER_GRAIN_J = 1e-10  # ~1e-4 of m g d for a 2 mm grain: nothing visibly moves any more
+SETTLED_MAX_SPEED_MPS = 0.005               # and no single grain still bouncing (a mean can hide one)
+SETTLED_CHECKS_IN_A_ROW = 3                 # the bed passes through quiet instants while the pour still goes on
 MAX_POUR_TIME_S = 3.0
 BATCH_STEPS = 500
 
@@ -36,23 +39,28 @@ def run_small_pour(grains: int, seed: int) -> int:
     column = insertion.CylinderRegion(CYLINDER_RADIUS_M, 0.0, column_height_m)
     positions = insertion.place_without_overlap(diameters / 2, column, seed=seed)
     world.add_spheres(positions, diameters / 2, material=glass)
-    world.dt_s = 0.5 * world.critical_dt_s()
+    world.dt_s = world.critical_dt_s()  # the largest accepted step: restitution still within 1 % there
     print(f"vtap demo: pouring {grains} grains of 2 ± 0.2 mm into a {2 * CYLINDER_RADIUS_M * 1e3:.0f} mm cylinder "
           f"(dt = {world.dt_s:.2e} s)")
 
     started = time.perf_counter()
+    quiet_checks = 0
     bar_format = "{l_bar}{bar}| {n:.2f}/{total:.1f} sim s {postfix}"
-    with tqdm(total=MAX_POUR_TIME_S, unit="sim s", bar_format=bar_format) as bar:
+    # In a log (no terminal) a status line every 10 s instead of a redrawn bar.
+    interval_s = 0.5 if sys.stderr.isatty() else 10.0
+    with tqdm(total=MAX_POUR_TIME_S, unit="sim s", bar_format=bar_format, mininterval=interval_s) as bar:
         while world.time_s < MAX_POUR_TIME_S:
             world.step(BATCH_STEPS)
             ke_per_grain = world.kinetic_energy_j() / grains
-            bar.n = world.time_s
-            bar.set_postfix_str(f"KE/grain {ke_per_grain:.1e} J, max speed {world.max_speed_mps():.3f} m/s")
-            bar.refresh()
-            if world.time_s > 0.1 and ke_per_grain < SETTLED_KINETIC_ENERGY_PER_GRAIN_J:
+            bar.set_postfix_str(f"KE/grain {ke_per_grain:.1e} J, max speed {world.max_speed_mps():.3f} m/s",
+                                refresh=False)
+            bar.update(world.time_s - bar.n)
+            quiet = ke_per_grain < SETTLED_KINETIC_ENERGY_PER_GRAIN_J and world.max_speed_mps() < SETTLED_MAX_SPEED_MPS
+            quiet_checks = quiet_checks + 1 if quiet else 0
+            if quiet_checks >= SETTLED_CHECKS_IN_A_ROW:
                 break
     wall_s = time.perf_counter() - started
-    settled = world.kinetic_energy_j() / grains < SETTLED_KINETIC_ENERGY_PER_GRAIN_J
+    settled = quiet_checks >= SETTLED_CHECKS_IN_A_ROW
 
     pos, radii = world.positions, world.radii
     mean_d = float(np.mean(2 * radii))
