@@ -20,10 +20,10 @@ container_pose:        # /vtap/container_pose — the plate height, follows /clo
   reliability: reliable
   durability: volatile
   depth: 10
-plate_command:         # /vtap/plate_trajectory — commands sent ahead of time: none may be lost
-  reliability: reliable
-  durability: transient_local
-  depth: 10
+plate_command:         # /vtap/plate_trajectory — commands sent ahead of time: none may be lost; volatile, so a restarted
+  reliability: reliable  # simulation never replays an old program (the tapper waits for a matched subscriber)
+  durability: volatile
+  depth: 100
 diagnostics:           # /diagnostics — the ROS convention
   reliability: reliable
   durability: volatile

@@ -10,16 +10,54 @@ import pytest
 REPO = pathlib.Path(__file__).resolve().parent.parent
 
 
+def _import_rosidl_quietly() -> None:
+    # rclpy imports rosidl_generator_py on the first type-support lookup, which imports lark, which imports the
+    # deprecated sre_parse and sre_constants: under -W error those DeprecationWarnings would fail every in-process
+    # ROS client. Not ours to fix; import it once here with just those warnings silenced.
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.filterwarnings("ignore", message="module 'sre_.*' is deprecated", category=DeprecationWarning)
+        import rosidl_generator_py  # noqa: F401
+
+
+_import_rosidl_quietly()
+
+
+def _domain_is_quiet(domain_id: int, listen_s: float = 0.8) -> bool:
+    """No other ROS node is visible on this domain (localhost discovery) for listen_s: nobody else's tests run
+    there. (Other agents on this machine run the same suites; a random domain alone collides now and then.)"""
+    import time
+
+    import rclpy
+
+    context = rclpy.Context()
+    rclpy.init(context=context, domain_id=domain_id)
+    try:
+        node = rclpy.create_node("vtap_test_domain_probe", context=context)
+        deadline = time.monotonic() + listen_s
+        while time.monotonic() < deadline:
+            if len(node.get_node_names()) > 1:
+                return False
+            time.sleep(0.05)
+        node.destroy_node()
+        return True
+    finally:
+        rclpy.shutdown(context=context)
+
+
 def _isolate_ros() -> None:
     # A domain of our own per test run, so tests never see (or disturb) other ROS traffic on this machine, and
     # discovery that never leaves localhost. Set at import time so that every child process inherits it.
-    if "VTAP_TEST_ROS_DOMAIN_ID" not in os.environ:
-        os.environ["VTAP_TEST_ROS_DOMAIN_ID"] = str(random.SystemRandom().randint(1, 100))
-    os.environ["ROS_DOMAIN_ID"] = os.environ["VTAP_TEST_ROS_DOMAIN_ID"]
     os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
     os.environ.pop("ROS_STATIC_PEERS", None)
     os.environ.setdefault("AMENT_PREFIX_PATH", sys.prefix)
     os.environ["RERUN_TELEMETRY_ENABLED"] = "false"
+    if "VTAP_TEST_ROS_DOMAIN_ID" not in os.environ:
+        candidates = random.SystemRandom().sample(range(1, 101), 5)
+        chosen = next((d for d in candidates if _domain_is_quiet(d)), candidates[-1])
+        os.environ["VTAP_TEST_ROS_DOMAIN_ID"] = str(chosen)
+    os.environ["ROS_DOMAIN_ID"] = os.environ["VTAP_TEST_ROS_DOMAIN_ID"]
 
 
 _isolate_ros()

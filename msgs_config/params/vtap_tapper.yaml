@@ -4,5 +4,7 @@ vtap_tapper:
   ros__parameters:
     use_sim_time: true             # tap programs are stamped in sim time from /clock
     default_profile: paper_3mm_4hz # paper_3mm_4hz | usp616_method2_low_drop | usp616_method1_high_drop | custom
-    command_horizon_s: 0.5         # how far ahead of sim time the plate trajectory is sent [0.05, 10]
-    settle_after_tap_s: 0.0        # extra rest after each tap's impact before the reading, 0 = the profile's dwell
+    command_horizon_s: 0.5         # how far ahead of the last reading plate motion is sent, also the chunk size [0.05, 10]
+    reading_timeout_s: 120.0       # wall time to wait for the next reading before a program is aborted [1, 3600]
+    clock_stable_s: 0.3            # the sim clock must stand still this long (wall) before a program starts [0.05, 10]
+    gravity_mps2: 9.81             # free fall of the drop [0.1, 100]

@@ -9,7 +9,9 @@ find_package(std_msgs REQUIRED)
 rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/PackingMetrics.msg"
   "msg/TapReport.msg"
+  "msg/PlateTrajectory.msg"
   "srv/LoadScenario.srv"
+  "srv/Checkpoint.srv"
   "action/RunTaps.action"
   "action/Pour.action"
   DEPENDENCIES builtin_interfaces std_msgs

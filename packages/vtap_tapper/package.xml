@@ -3,10 +3,12 @@
 <package format="3">
   <name>vtap_tapper</name>
   <version>0.1.0</version>
-  <description>The virtual tapper: tap-machine kinematics (container motion knots) and the tap program.</description>
+  <description>The virtual tapper: tap-machine kinematics, the tap program, the RunTaps node.</description>
   <maintainer email="vtap@example.org">vtap developers</maintainer>
   <license>Apache-2.0</license>
 
+  <exec_depend>rclpy</exec_depend>
+  <exec_depend>vtap_interfaces</exec_depend>
   <exec_depend>vtap_scenario</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
 

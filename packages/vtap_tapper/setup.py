@@ -14,6 +14,11 @@ setup(
     zip_safe=True,
     maintainer="vtap developers",
     maintainer_email="vtap@example.org",
-    description="The virtual tapper: tap-machine kinematics (container motion knots) and the tap program.",
+    description="The virtual tapper: tap-machine kinematics, the tap program, the RunTaps node.",
     license="Apache-2.0",
+    entry_points={
+        "console_scripts": [
+            "vtap_tapper_node = vtap_tapper.tapper_node:main",
+        ],
+    },
 )

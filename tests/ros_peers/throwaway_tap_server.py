@@ -4,6 +4,7 @@ It only proves that our interfaces travel between processes over real DDS; the r
 """
 import math
 import sys
+import time
 
 import rclpy
 from rclpy.action import ActionServer
@@ -11,6 +12,9 @@ from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
 from rclpy.node import Node
 from vtap_interfaces.action import RunTaps
 from vtap_interfaces.msg import PackingMetrics
+
+
+TAP_DURATION_S = 0.05
 
 
 class ThrowawayTapServer(Node):
@@ -42,6 +46,9 @@ class ThrowawayTapServer(Node):
             feedback.taps_planned = count
             feedback.packing_fraction = 0.6 + 0.04 * (1.0 - math.exp(-tap / 5.0))
             goal_handle.publish_feedback(feedback)
+            # A tap takes time on a real machine; rclpy's action client also drops feedback that arrives after the
+            # goal's terminal status, so a burst followed at once by the result would lose the last ones.
+            time.sleep(TAP_DURATION_S)
             result.tap_index.append(tap)
             result.packing_fraction.append(feedback.packing_fraction)
         goal_handle.succeed()

@@ -1,0 +1,40 @@
+"""`vtap up [scenario]`: start the node set (sim and tapper) as separate, supervised processes.
+
+A node that exits (a crash, a kill) is reported with its pid and how it ended; the others are then stopped and
+`vtap up` exits with 1. Ctrl-C (or SIGTERM) stops them all and exits with 0.
+"""
+import argparse
+import signal
+import sys
+import time
+
+from vtap_bringup.commands import Command
+from vtap_bringup.supervisor import NodeExited, NodeSet
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("scenario", nargs="?", default=None, help="scenario YAML the simulation loads at start")
+
+
+def run(args: argparse.Namespace) -> int:
+    nodes = NodeSet(["sim", "tapper"], scenario=args.scenario).start()
+    stopping = []
+    signal.signal(signal.SIGTERM, lambda *_: stopping.append(True))
+    pids = ", ".join(f"{n.name} (pid {n.proc.pid})" for n in nodes.nodes)
+    print(f"vtap up: started {pids}; Ctrl-C stops them", flush=True)
+    try:
+        while not stopping:
+            nodes.check()
+            time.sleep(0.2)
+    except NodeExited as exc:
+        print(f"vtap up: {exc}; stopping the others", file=sys.stderr, flush=True)
+        nodes.stop()
+        return 1
+    except KeyboardInterrupt:
+        pass
+    nodes.stop()
+    print("vtap up: stopped", flush=True)
+    return 0
+
+
+COMMAND = Command("up", "Start the node set (simulation and tapper) as supervised processes.", add_arguments, run)

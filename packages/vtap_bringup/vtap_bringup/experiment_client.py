@@ -1,0 +1,113 @@
+"""A tap test driven through the public ROS interfaces only, as an external lab-automation client would do it.
+
+    client = ExperimentClient()                       # a node of its own in a background executor
+    client.load_scenario("scenarios/smoke.yaml")      # LoadScenario
+    poured = client.pour()                            # Pour action -> bulk reading
+    result = client.run_taps(goal, on_feedback=...)   # RunTaps action, feedback after every tap
+    client.close()
+"""
+from __future__ import annotations
+
+import threading
+import time
+from typing import Callable, Optional
+
+import rclpy
+from rclpy.action import ActionClient
+from rclpy.executors import MultiThreadedExecutor
+from rclpy.node import Node
+from std_srvs.srv import Trigger
+from vtap_interfaces.action import Pour, RunTaps
+from vtap_interfaces.srv import LoadScenario
+
+NAMESPACE = "/vtap"
+DISCOVERY_SETTLE_S = 1.0
+
+
+class ClientError(RuntimeError):
+    """A step of the workflow failed; the message says which and why."""
+
+
+class ExperimentClient:
+    def __init__(self, namespace: str = NAMESPACE, check: Optional[Callable[[], None]] = None) -> None:
+        self._context = rclpy.Context()
+        rclpy.init(context=self._context)
+        self.node = Node("vtap_run", context=self._context)
+        self._executor = MultiThreadedExecutor(num_threads=2, context=self._context)
+        self._executor.add_node(self.node)
+        self._thread = threading.Thread(target=self._executor.spin, daemon=True)
+        self._thread.start()
+        self._check = check or (lambda: None)
+        ns = namespace.rstrip("/")
+        self._load = self.node.create_client(LoadScenario, f"{ns}/load_scenario")
+        self._reset = self.node.create_client(Trigger, f"{ns}/reset")
+        self._pour = ActionClient(self.node, Pour, f"{ns}/pour")
+        self._taps = ActionClient(self.node, RunTaps, f"{ns}/run_taps")
+
+    def close(self) -> None:
+        self._executor.shutdown(timeout_sec=2.0)
+        self.node.destroy_node()
+        rclpy.try_shutdown(context=self._context)
+
+    # ---- helpers -----------------------------------------------------------------------------------------------
+    def _wait(self, future, what: str, timeout_s: Optional[float]):
+        deadline = None if timeout_s is None else time.monotonic() + timeout_s
+        while not future.done():
+            self._check()
+            if deadline is not None and time.monotonic() > deadline:
+                raise ClientError(f"{what}: no answer within {timeout_s:g} s")
+            time.sleep(0.02)
+        return future.result()
+
+    def wait_for_nodes(self, timeout_s: float = 30.0, tapper_only: bool = False) -> None:
+        """Wait until the servers are discovered (the tapper's alone with tapper_only)."""
+        deadline = time.monotonic() + timeout_s
+        servers = [("load_scenario", lambda: self._load.wait_for_service(timeout_sec=0.1)),
+                   ("pour", lambda: self._pour.wait_for_server(timeout_sec=0.1)),
+                   ("run_taps", lambda: self._taps.wait_for_server(timeout_sec=0.1))]
+        for name, ready in servers[2:] if tapper_only else servers:
+            while not ready():
+                self._check()
+                if time.monotonic() > deadline:
+                    raise ClientError(f"{NAMESPACE}/{name} not found within {timeout_s:g} s (is `vtap up` running?)")
+        # Seeing a server's request topic does not mean it sees our response topic yet (DDS discovers each pair on
+        # its own); a request sent in that gap is answered into the void. Give discovery a moment to finish.
+        time.sleep(DISCOVERY_SETTLE_S)
+
+    def nodes_present(self, timeout_s: float = 2.0) -> bool:
+        return self._load.wait_for_service(timeout_sec=timeout_s)
+
+    # ---- the workflow ------------------------------------------------------------------------------------------
+    def load_scenario(self, path: str = "", yaml_text: str = "", timeout_s: float = 60.0) -> LoadScenario.Response:
+        request = LoadScenario.Request(scenario_path=path, scenario_yaml=yaml_text)
+        return self._wait(self._load.call_async(request), "load_scenario", timeout_s)
+
+    def reset(self, timeout_s: float = 60.0) -> Trigger.Response:
+        return self._wait(self._reset.call_async(Trigger.Request()), "reset", timeout_s)
+
+    def pour(self, goal: Optional[Pour.Goal] = None, on_feedback=None, timeout_s: Optional[float] = None):
+        """(status, Pour.Result)."""
+        return self._run_action(self._pour, goal or Pour.Goal(), on_feedback, "pour", timeout_s)
+
+    def run_taps(self, goal: RunTaps.Goal, on_feedback=None, timeout_s: Optional[float] = None,
+                 cancel_after_taps: Optional[int] = None):
+        """(status, RunTaps.Result); cancel_after_taps requests a cancel once that tap's feedback arrived."""
+        return self._run_action(self._taps, goal, on_feedback, "run_taps", timeout_s, cancel_after_taps)
+
+    def _run_action(self, client: ActionClient, goal, on_feedback, what: str, timeout_s: Optional[float],
+                    cancel_after_taps: Optional[int] = None):
+        handle_box = []
+
+        def feedback(msg) -> None:
+            if on_feedback is not None:
+                on_feedback(msg.feedback)
+            if cancel_after_taps is not None and msg.feedback.tap_index >= cancel_after_taps and handle_box:
+                if len(handle_box) == 1:
+                    handle_box.append(handle_box[0].cancel_goal_async())
+
+        handle = self._wait(client.send_goal_async(goal, feedback_callback=feedback), f"{what} goal", 30.0)
+        if not handle.accepted:
+            raise ClientError(f"{what}: goal rejected")
+        handle_box.append(handle)
+        response = self._wait(handle.get_result_async(), f"{what} result", timeout_s)
+        return response.status, response.result

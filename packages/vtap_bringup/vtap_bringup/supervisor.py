@@ -1,0 +1,118 @@
+"""Start the vtap nodes as separate processes and watch them: a node that exits is reported, never silently lost.
+
+    with NodeSet(["sim", "tapper"], scenario="scenarios/smoke.yaml") as nodes:
+        nodes.check()          # raises NodeExited naming the node, its pid and how it ended
+"""
+from __future__ import annotations
+
+import os
+import pathlib
+import signal
+import subprocess
+import sys
+from dataclasses import dataclass
+from typing import Dict, List, Optional, Sequence
+
+# node name -> (module with main(), params file in msgs_config/params)
+NODES: Dict[str, tuple] = {
+    "sim": ("vtap_sim.simulation_node", "vtap_sim.yaml"),
+    "tapper": ("vtap_tapper.tapper_node", "vtap_tapper.yaml"),
+}
+
+
+class NodeExited(RuntimeError):
+    """A supervised node ended while it should be running."""
+
+    def __init__(self, name: str, pid: int, returncode: int) -> None:
+        self.name, self.pid, self.returncode = name, pid, returncode
+        super().__init__(f"node {name} (pid {pid}) {describe_exit(returncode)}")
+
+
+def describe_exit(returncode: int) -> str:
+    if returncode < 0:
+        try:
+            sig = signal.Signals(-returncode).name
+        except ValueError:
+            sig = str(-returncode)
+        return f"was killed by signal {sig}"
+    return f"exited with code {returncode}"
+
+
+def find_params_file(name: str) -> Optional[pathlib.Path]:
+    """msgs_config/params/<file> of the checkout we run from (cwd or a parent), or None."""
+    filename = NODES[name][1]
+    for base in [pathlib.Path.cwd(), *pathlib.Path.cwd().parents]:
+        candidate = base / "msgs_config" / "params" / filename
+        if candidate.is_file():
+            return candidate
+    return None
+
+
+def node_argv(name: str, ros_args: Sequence[str] = ()) -> List[str]:
+    """argv for the node's main(): the params file of the checkout unless one is given, then ros_args."""
+    args = list(ros_args)
+    if "--params-file" not in args:
+        params = find_params_file(name)
+        if params is not None:
+            if "--ros-args" not in args:
+                args = ["--ros-args", *args]
+            args = args + ["--params-file", str(params)]
+    return [f"vtap_{name}", *args]
+
+
+@dataclass
+class Supervised:
+    name: str
+    proc: subprocess.Popen
+
+
+class NodeSet:
+    """The node set as child processes (`vtap node <name>`), stopped (SIGINT, then SIGKILL) on exit."""
+
+    def __init__(self, names: Sequence[str] = ("sim", "tapper"), scenario: Optional[str] = None,
+                 log_dir: Optional[pathlib.Path] = None) -> None:
+        self.names = list(names)
+        self.scenario = scenario
+        self.log_dir = log_dir
+        self.nodes: List[Supervised] = []
+
+    def start(self) -> "NodeSet":
+        env = dict(os.environ)
+        for name in self.names:
+            ros_args: List[str] = []
+            if name == "sim" and self.scenario:
+                ros_args = ["--ros-args", "-p", f"scenario_path:={pathlib.Path(self.scenario).resolve()}"]
+            cmd = [sys.executable, "-m", "vtap_bringup.cli", "node", name, *ros_args]
+            out = None
+            if self.log_dir is not None:
+                self.log_dir.mkdir(parents=True, exist_ok=True)
+                out = open(self.log_dir / f"{name}.log", "w", encoding="utf-8")  # noqa: SIM115 (kept open)
+            proc = subprocess.Popen(cmd, env=env, stdout=out, stderr=subprocess.STDOUT if out else None)
+            if out is not None:
+                out.close()
+            self.nodes.append(Supervised(name, proc))
+        return self
+
+    def check(self) -> None:
+        """Raise NodeExited for the first node that is no longer running."""
+        for node in self.nodes:
+            code = node.proc.poll()
+            if code is not None:
+                raise NodeExited(node.name, node.proc.pid, code)
+
+    def stop(self, timeout_s: float = 10.0) -> None:
+        for node in self.nodes:
+            if node.proc.poll() is None:
+                node.proc.send_signal(signal.SIGINT)
+        for node in self.nodes:
+            try:
+                node.proc.wait(timeout=timeout_s)
+            except subprocess.TimeoutExpired:
+                node.proc.kill()
+                node.proc.wait()
+
+    def __enter__(self) -> "NodeSet":
+        return self.start()
+
+    def __exit__(self, *exc) -> None:
+        self.stop()

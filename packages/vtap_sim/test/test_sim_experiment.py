@@ -1,0 +1,113 @@
+"""The headless experiment on a very small bed: pour, tap by chunks, read; the physics ignores timing and batching."""
+import pathlib
+
+import numpy as np
+import pytest
+import yaml
+
+import vtap_scenario
+from vtap_scenario import FieldError
+from vtap_sim import world_builder
+from vtap_sim.experiment import POURING, READY, Experiment, PourFinished, ProgramFinished, Reading
+from vtap_sim.plate_commands import PlateChunk
+from vtap_tapper.plate_plan import plan_chunk, split_step
+
+REPO = pathlib.Path(__file__).resolve().parents[3]
+TINY = yaml.safe_load((REPO / "scenarios" / "tiny.yaml").read_text())
+
+
+def scenario(**changes):
+    data = {**TINY, **changes}
+    return vtap_scenario.from_mapping(data)
+
+
+SMALL = {"fill": {**TINY["fill"], "count": 50}}
+
+
+def poured(s, batch=3000):
+    exp = Experiment(s, threads=1)
+    exp.start_pour()
+    events = []
+    while exp.mode == POURING:
+        events += exp.advance(batch).events
+    assert isinstance(events[-1], PourFinished) and events[-1].settled, events
+    return exp
+
+
+def tap(exp, taps, per_chunk, batch, late=False):
+    """Run `taps` taps in chunks; late: each chunk only after the sim waits at the previous horizon."""
+    p = exp.scenario.tap_profile()
+    t0 = exp.time_s
+    chunks = [plan_chunk(p, t0, first, n) for first, n in split_step(1, taps, per_chunk)]
+    msgs = [PlateChunk("prog", i, c.t_s, c.z_m, c.vz_mps, c.horizon_s, c.reading_tap_index, c.reading_t_s,
+                       i == len(chunks) - 1) for i, c in enumerate(chunks)]
+    readings = {}
+    pending = list(msgs)
+    if not late:
+        for m in pending:
+            exp.plate.submit(m, exp.time_s)
+        pending = []
+    else:
+        exp.plate.submit(pending.pop(0), exp.time_s)
+    finished = False
+    while not finished:
+        result = exp.advance(batch)
+        for ev in result.events:
+            if isinstance(ev, Reading):
+                readings[ev.tap_index] = (ev.t_s, ev.state)
+            finished |= isinstance(ev, ProgramFinished)
+        if result.steps == 0 and pending:
+            assert exp.plate.waiting(exp.time_s)
+            exp.plate.submit(pending.pop(0), exp.time_s)
+    return readings, chunks
+
+
+@pytest.fixture(scope="module")
+def small():
+    return scenario(**SMALL)
+
+
+def test_pour_tap_and_read_at_the_commanded_times(small):
+    exp = poured(small)
+    assert exp.mode == READY and exp.world.n_particles == 50
+    readings, chunks = tap(exp, 2, per_chunk=1, batch=5000)
+    assert sorted(readings) == [0, 1, 2]
+    commanded = dict(zip(sum((c.reading_tap_index for c in chunks), ()), sum((c.reading_t_s for c in chunks), ()),
+                         strict=True))
+    for k, (t_s, state) in readings.items():
+        assert t_s == commanded[k]
+        assert t_s <= state.time_s < t_s + exp.world.dt_s * 1.001  # the first step at or after the time
+        assert state.particle_count == 50 and state.bed_height_m > 0 and 0 < state.bulk_packing_fraction < 0.75
+    assert exp.container_z_m == 0.0 and exp.container_vz_mps == 0.0  # at rest after the program
+    idle = exp.advance(1000)
+    assert idle.steps == 0  # idle: the world is frozen
+
+
+def test_same_chunks_same_curve_whatever_the_batching_and_the_arrival(small):
+    a, _ = tap(poured(small, batch=3000), 2, per_chunk=1, batch=5000)
+    b, _ = tap(poured(small, batch=777), 2, per_chunk=1, batch=313, late=True)
+    curve = {k: (t, s.apparent_density_kgpm3, s.bulk_packing_fraction) for k, (t, s) in a.items()}
+    assert curve == {k: (t, s.apparent_density_kgpm3, s.bulk_packing_fraction) for k, (t, s) in b.items()}
+
+
+def test_a_fill_that_cannot_fit_is_rejected_naming_the_field():
+    with pytest.raises(FieldError) as err:  # at load, by the scenario's feasibility check
+        scenario(fill={**TINY["fill"], "count": 120, "column": {"height_m": 0.0049}})
+    assert err.value.field == "fill.column.height_m"
+    exp = Experiment(scenario(), threads=1)  # and by the engine's insertion, for a Pour goal's own fill
+    fill = vtap_scenario.parse_fill({"material": "glass_softer", "count": 400})
+    with pytest.raises(FieldError) as err:
+        exp.start_pour(fill=fill)
+    assert err.value.field == "fill.count" and exp.world.n_particles == 0
+
+
+def test_a_time_step_above_the_stable_limit_is_rejected_at_load():
+    limit = world_builder.critical_dt_s(scenario())
+    with pytest.raises(FieldError) as err:
+        world_builder.check_time_step(scenario(time_step={"dt_s": 2 * limit}))
+    assert err.value.field == "time_step.dt_s" and "stable limit" in str(err.value)
+    world_builder.check_time_step(scenario(time_step={"dt_s": 0.5 * limit}))
+    exp = Experiment(scenario(**SMALL, time_step={"dt_s": 0.5 * limit}), threads=1)
+    exp.start_pour()
+    assert exp.world.dt_s == pytest.approx(0.5 * limit)
+    assert np.isfinite(exp.measure(0).kinetic_energy_j)

@@ -1,0 +1,328 @@
+"""The headless experiment: one World built from a scenario, poured, settled, tapped by plate commands, measured.
+
+No ROS here (the node wraps it; tests and scripts use it directly):
+
+    exp = Experiment(vtap_scenario.load("scenarios/smoke.yaml"))
+    exp.start_pour()
+    while exp.mode == POURING:
+        exp.advance(max_steps=2000)          # events: PourFinished when settled (or given up)
+    bulk = exp.measure(tap_index=0)          # BedState: the engine's measurements of the bed now
+    exp.plate.submit(chunk, exp.time_s)      # a PlateChunk (vtap_sim.plate_commands) from the tapper
+    events = exp.advance(max_steps=2000)     # Reading(tap_index, t_s, state) at the commanded times, ...
+
+Stepping rules (why the physics does not depend on when anything is called, only on what was commanded):
+- advance() steps only while pouring or while a plate program has an installed horizon ahead; idle it returns at once.
+- Pour: the settle test runs every settle_check_steps steps counted from the start of the pour, so the pour ends
+  at the same step whatever the batch sizes.
+- Program: see plate_commands (install at deterministic times, never past the horizon, readings at the first step
+  at or after the commanded time).
+- until_s only splits batches (publishing times); it never changes the steps taken.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any, List, Optional, Union
+
+import numpy as np
+
+from vtap_scenario import FieldError, Scenario
+from vtap_scenario.psd_schema import Psd
+from vtap_scenario.sections import Fill
+from vtap_sim import world_builder
+from vtap_sim.plate_commands import PlateQueue
+
+EMPTY = "empty"        # world built, no grains
+POURING = "pouring"    # grains falling / settling
+READY = "ready"        # poured; idle or tapping
+SETTLE_CHECK_STEPS = 500
+
+
+@dataclass(frozen=True)
+class BedState:
+    """The engine's measurements of the bed at one instant (SI units; heights above the container base).
+
+    bulk_packing_fraction is that of the scenario's bulk region (measurement exclusions); for a bed shallower than
+    the bottom + surface exclusions, that of its whole height (still away from the wall)."""
+
+    time_s: float
+    tap_index: int
+    particle_count: int
+    total_mass_kg: float
+    bulk_packing_fraction: float
+    bed_height_m: float
+    apparent_density_kgpm3: float
+    apparent_packing_fraction: float
+    layer_edges_m: np.ndarray
+    layer_packing_fraction: np.ndarray
+    kinetic_energy_j: float
+    max_speed_mps: float
+    mean_coordination_number: float
+
+    @property
+    def volume_m3(self) -> float:
+        """The volume a person reads on the graduated cylinder: pi R^2 x bed height."""
+        return self.total_mass_kg / self.apparent_density_kgpm3 if self.apparent_density_kgpm3 > 0 else math.nan
+
+
+@dataclass(frozen=True)
+class Reading:
+    """A commanded reading: the bed measured at the first step at or after t_s (stamped t_s)."""
+
+    tap_index: int
+    t_s: float
+    state: BedState
+    program_id: str
+
+
+@dataclass(frozen=True)
+class PourFinished:
+    settled: bool
+    message: str
+    state: BedState
+
+
+@dataclass(frozen=True)
+class ProgramFinished:
+    program_id: str
+    time_s: float
+
+
+Event = Union[Reading, PourFinished, ProgramFinished]
+
+
+@dataclass
+class AdvanceResult:
+    steps: int = 0
+    events: List[Event] = field(default_factory=list)
+
+
+@dataclass
+class _Pour:
+    start_time_s: float
+    start_step: int
+    settle_ke_per_grain_j: float
+    min_time_s: float
+    max_time_s: float
+    count: int
+
+
+class Experiment:
+    """One World and what is done to it. Not thread safe: the node serialises access with a lock."""
+
+    def __init__(self, scenario: Scenario, threads: int = 0, settle_check_steps: int = SETTLE_CHECK_STEPS) -> None:
+        self.scenario: Scenario = scenario
+        self.world, self.ids = world_builder.build_world(scenario, threads=threads)
+        self.mode: str = EMPTY
+        self.plate: PlateQueue = PlateQueue()
+        self.tap_index: int = 0
+        self.settle_check_steps: int = int(settle_check_steps)
+        self._pour: Optional[_Pour] = None
+        self._solid_volume_m3: float = 0.0
+        self._mass_kg: float = 0.0
+
+    @classmethod
+    def from_checkpoint(cls, scenario: Scenario, path: str, threads: int = 0) -> "Experiment":
+        """An experiment whose world is restored from World.save(path) (a poured bed: mode READY)."""
+        import vtap_engine
+
+        exp = cls(scenario, threads=threads)
+        world = vtap_engine.World.load(path)
+        world.threads = int(threads)
+        exp.world = world
+        exp.mode = READY if world.n_particles else EMPTY
+        exp._cache_totals()
+        return exp
+
+    # ---- state -------------------------------------------------------------------------------------------------
+    @property
+    def time_s(self) -> float:
+        return float(self.world.time_s)
+
+    @property
+    def radius_m(self) -> float:
+        return self.ids.radius_m
+
+    @property
+    def container_z_m(self) -> float:
+        return float(self.world.container_offset_m[2])
+
+    @property
+    def container_vz_mps(self) -> float:
+        return float(self.world.container_velocity_mps[2])
+
+    def _cache_totals(self) -> None:
+        r = np.asarray(self.world.radii)
+        self._solid_volume_m3 = float(np.sum(4.0 / 3.0 * np.pi * r**3))
+        self._mass_kg = float(np.sum(self.world.masses))
+
+    # ---- pour --------------------------------------------------------------------------------------------------
+    def start_pour(self, fill: Optional[Fill] = None, psd: Optional[Psd] = None,
+                   settle_ke_per_grain_j: float = 0.0) -> int:
+        """Sample and place the grains, set dt and start the fall. Returns the grain count (FieldError if bad)."""
+        if self.mode != EMPTY:
+            raise FieldError("fill", self.mode, "an empty container (reset or load the scenario again first)")
+        plan = world_builder.plan_fill(self.scenario, fill=fill, psd=psd)
+        world_builder.add_fill(self.world, self.ids, plan)
+        world_builder.set_time_step(self.world, self.scenario.time_step)
+        settle = (fill or self.scenario.fill).settle
+        ke = settle_ke_per_grain_j if settle_ke_per_grain_j > 0 else settle.kinetic_energy_per_grain_j
+        self._pour = _Pour(start_time_s=self.time_s, start_step=int(self.world.step_count),
+                           settle_ke_per_grain_j=ke, min_time_s=settle.min_time_s, max_time_s=settle.max_time_s,
+                           count=plan.count)
+        self._cache_totals()
+        self.mode = POURING
+        return plan.count
+
+    def cancel_pour(self) -> None:
+        """Stop settling where the bed is (it counts as poured, not settled)."""
+        if self.mode == POURING:
+            self.mode = READY
+            self._pour = None
+
+    # ---- stepping ----------------------------------------------------------------------------------------------
+    def _steps_to(self, t_s: float) -> int:
+        """Steps until the first step whose time is >= t_s (0 if already there)."""
+        if self.time_s >= t_s:
+            return 0
+        return max(1, math.ceil((t_s - self.time_s) / self.world.dt_s - 1e-9))
+
+    def _step(self, n: int) -> None:
+        if n > 0:
+            self.world.step(int(n))
+
+    def advance(self, max_steps: int, until_s: Optional[float] = None) -> AdvanceResult:
+        """Step at most max_steps (and not beyond the first step at or after until_s, if given); returns the steps
+        taken and the events. Idle (no pour, no installed program horizon ahead): returns at once with 0 steps."""
+        result = AdvanceResult()
+        if self.mode == POURING:
+            self._advance_pour(max_steps, until_s, result)
+        elif self.mode == READY:
+            self._advance_program(max_steps, until_s, result)
+        return result
+
+    def _advance_pour(self, max_steps: int, until_s: Optional[float], result: AdvanceResult) -> None:
+        p = self._pour
+        assert p is not None
+        done = int(self.world.step_count) - p.start_step
+        to_check = self.settle_check_steps - done % self.settle_check_steps
+        n = min(max_steps, to_check)
+        if until_s is not None:
+            n = min(n, max(1, self._steps_to(until_s)))
+        self._step(n)
+        result.steps += n
+        if (int(self.world.step_count) - p.start_step) % self.settle_check_steps:
+            return
+        elapsed = self.time_s - p.start_time_s
+        ke = float(self.world.kinetic_energy_j()) / max(1, p.count)
+        if elapsed >= p.min_time_s and ke < p.settle_ke_per_grain_j:
+            message = (f"settled after {elapsed:.4g} s of sim time: kinetic energy per grain {ke:.3g} J < "
+                       f"{p.settle_ke_per_grain_j:.3g} J")
+            self._finish_pour(True, message, result)
+        elif elapsed >= p.max_time_s:
+            message = (f"not settled after {elapsed:.4g} s (settle.max_time_s): kinetic energy per grain {ke:.3g} J, "
+                       f"threshold {p.settle_ke_per_grain_j:.3g} J")
+            self._finish_pour(False, message, result)
+
+    def _finish_pour(self, settled: bool, message: str, result: AdvanceResult) -> None:
+        self.mode = READY
+        self._pour = None
+        self.tap_index = 0
+        result.events.append(PourFinished(settled=settled, message=message, state=self.measure(0)))
+
+    def pour_progress(self) -> tuple[float, float]:
+        """(sim time since the pour started [s], kinetic energy per grain [J])."""
+        p = self._pour
+        n = max(1, self.world.n_particles)
+        return (self.time_s - p.start_time_s if p else 0.0, float(self.world.kinetic_energy_j()) / n)
+
+    def _advance_program(self, max_steps: int, until_s: Optional[float], result: AdvanceResult) -> None:
+        q = self.plate
+        budget = int(max_steps)
+        while True:
+            self._take_readings(result)
+            chunk = q.install_due(self.time_s)
+            if chunk is not None:
+                self.world.set_container_trajectory(chunk.t_s, chunk.z_m, chunk.vz_mps)
+                continue
+            finished = q.end_if_done(self.time_s)
+            if finished is not None:
+                result.events.append(ProgramFinished(program_id=finished, time_s=self.time_s))
+                return
+            limit = q.step_limit_s()
+            if limit is None or budget <= 0 or self.time_s >= limit:
+                return
+            if until_s is not None and result.steps > 0 and self.time_s >= until_s:
+                return
+            stop = limit
+            nxt = q.next_reading_s()
+            if nxt is not None:
+                stop = min(stop, nxt)
+            if until_s is not None and until_s > self.time_s:
+                stop = min(stop, until_s)
+            n = min(budget, self._steps_to(stop))
+            self._step(n)
+            budget -= n
+            result.steps += n
+
+    def _take_readings(self, result: AdvanceResult) -> None:
+        for t_s, tap in self.plate.pop_due_readings(self.time_s):
+            self.tap_index = tap
+            result.events.append(Reading(tap_index=tap, t_s=t_s, state=self.measure(tap),
+                                         program_id=self.plate.program_id))
+
+    # ---- measurement -------------------------------------------------------------------------------------------
+    def measure(self, tap_index: Optional[int] = None) -> BedState:
+        """The bed now, measured by the engine (vtap_engine.measure): free-surface level, bulk and per-layer
+        packing, apparent density; heights are relative to the container base (it moves while tapping)."""
+        from vtap_engine import measure
+
+        w = self.world
+        m = self.scenario.measurement
+        tap = self.tap_index if tap_index is None else int(tap_index)
+        n = int(w.n_particles)
+        base = self.container_z_m
+        if n == 0:
+            empty = np.zeros(0)
+            return BedState(self.time_s, tap, 0, 0.0, 0.0, 0.0, 0.0, 0.0, empty, empty, 0.0, 0.0, 0.0)
+        pos, radii = w.positions, w.radii
+        level = measure.free_surface_level_m(pos, radii, self.radius_m, base_z_m=base)
+        height = level - base
+        try:
+            bulk = measure.bulk_packing_fraction(pos, radii, self.radius_m, wall_gap_m=m.wall_exclusion_m,
+                                                 bottom_gap_m=m.bottom_exclusion_m, top_gap_m=m.surface_exclusion_m,
+                                                 free_surface_z_m=level, base_z_m=base)
+        except ValueError:  # a bed shallower than the bottom + surface exclusions: its whole height
+            bulk = measure.bulk_packing_fraction(pos, radii, self.radius_m, wall_gap_m=m.wall_exclusion_m,
+                                                 bottom_gap_m=0.0, top_gap_m=0.0, free_surface_z_m=level,
+                                                 base_z_m=base) if height > 0 else 0.0
+        apparent = measure.apparent_density_kgpm3(self._mass_kg, self.radius_m, height) if height > 0 else 0.0
+        volume = np.pi * self.radius_m**2 * height
+        layers = max(1, math.ceil(height / m.layer_thickness_m))
+        edges = np.arange(layers + 1) * m.layer_thickness_m
+        profile = np.asarray(w.packing_profile(edges + base, self.radius_m), dtype=np.float64)
+        return BedState(
+            time_s=self.time_s, tap_index=tap, particle_count=n, total_mass_kg=self._mass_kg,
+            bulk_packing_fraction=float(bulk), bed_height_m=float(height), apparent_density_kgpm3=float(apparent),
+            apparent_packing_fraction=float(self._solid_volume_m3 / volume) if volume > 0 else 0.0,
+            layer_edges_m=edges, layer_packing_fraction=profile, kinetic_energy_j=float(w.kinetic_energy_j()),
+            max_speed_mps=float(w.max_speed_mps()), mean_coordination_number=float(w.coordination_number()))
+
+    def diagnostics(self) -> dict[str, Any]:
+        """Engine figures for /diagnostics (contacts, rebuilds, max overlap ratio, energy)."""
+        w = self.world
+        out: dict[str, Any] = {"mode": self.mode, "sim_time_s": self.time_s, "steps": int(w.step_count),
+                               "particles": int(w.n_particles), "dt_s": float(w.dt_s), "plate": self.plate.describe()}
+        if w.n_particles:
+            c = w.contacts()
+            radii = np.asarray(w.radii)
+            overlap = np.asarray(c["overlap_m"])
+            if overlap.size:
+                smaller = np.minimum(radii[np.asarray(c["i"])], radii[np.asarray(c["j"])])
+                out["max_overlap_ratio"] = float(np.max(overlap / smaller))
+            else:
+                out["max_overlap_ratio"] = 0.0
+            out["contacts"] = int(overlap.size)
+            out["kinetic_energy_j"] = float(w.kinetic_energy_j())
+            out["rebuilds"] = int(w.detector_stats()["rebuilds"])
+        return out

@@ -1,0 +1,158 @@
+"""Scenario -> engine World: materials, the cylinder, the sampled and placed fill, the time step.
+
+Everything physical comes from the scenario (vtap_scenario.Scenario) and is done by the engine (vtap_engine):
+
+    world, ids = build_world(scenario, threads=0)       # materials + cylinder, no grains yet
+    fill = plan_fill(scenario)                          # sampled diameters + non-overlapping insertion column
+    add_fill(world, ids, fill)                          # grains added (at rest, in the air)
+    set_time_step(world, scenario.time_step)            # fixed dt_s (checked) or a fraction of critical_dt_s()
+    check_time_step(scenario)                           # at load: dt_s against the stable limit, no grains needed
+
+Errors are vtap_scenario.FieldError naming the scenario field to change (fill.count, time_step.dt_s, ...).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any, Dict, Optional
+
+import numpy as np
+
+from vtap_scenario import FieldError, Scenario
+from vtap_scenario.psd_schema import Psd
+from vtap_scenario.sections import Fill, TimeStep
+
+SAMPLE_SEED_MIX = 0x9E3779B97F4A7C15  # placement seed derived from the sampling seed (independent-looking)
+
+
+@dataclass(frozen=True)
+class WorldIds:
+    """Engine ids of what build_world created."""
+
+    materials: Dict[str, int]
+    cylinder: int
+    radius_m: float
+
+
+@dataclass(frozen=True)
+class FillPlan:
+    """The grains of one pour: radii (m) and their non-overlapping centres (m) in the insertion column."""
+
+    radii_m: np.ndarray
+    positions_m: np.ndarray
+    material: str
+    column_bottom_m: float
+    column_top_m: float
+
+    @property
+    def count(self) -> int:
+        return int(self.radii_m.size)
+
+
+def _engine() -> Any:
+    import vtap_engine
+
+    return vtap_engine
+
+
+def build_world(scenario: Scenario, threads: int = 0) -> tuple[Any, WorldIds]:
+    """A World with the scenario's contact law, gravity (-z), seed, materials and cylinder (closed bottom at z = 0)."""
+    ve = _engine()
+    world = ve.World(contact_model=scenario.contact_model, gravity_mps2=(0.0, 0.0, -scenario.gravity_mps2),
+                     seed=int(scenario.seed), threads=int(threads))
+    ids: Dict[str, int] = {}
+    for name, m in scenario.materials.items():
+        try:
+            ids[name] = world.add_material(density_kgpm3=m.density_kgpm3, youngs_modulus_pa=m.youngs_modulus_pa,
+                                           poisson_ratio=m.poisson_ratio, restitution=m.restitution,
+                                           friction=m.friction, rolling_friction=m.rolling_friction)
+        except ValueError as exc:
+            raise FieldError(f"materials.{name}", "...", "values the engine accepts", str(exc)) from None
+    c = scenario.container
+    radius_m = 0.5 * c.diameter_m
+    cylinder = world.add_cylinder(radius_m=radius_m, z_bottom_m=0.0, height_m=c.height_m, closed_bottom=True,
+                                  material=ids[c.material])
+    return world, WorldIds(materials=ids, cylinder=cylinder, radius_m=radius_m)
+
+
+def plan_fill(scenario: Scenario, fill: Optional[Fill] = None, psd: Optional[Psd] = None) -> FillPlan:
+    """Sample the fill's grains from the PSD (scenario.fill_seed) and place them without overlap in its column.
+
+    fill / psd override the scenario's sections (the Pour action's fill_yaml / psd_yaml)."""
+    ve = _engine()
+    fill = fill or scenario.fill
+    psd = psd or scenario.psd
+    if fill.material not in scenario.materials:
+        raise FieldError("fill.material", fill.material, "a key of materials: " + ", ".join(scenario.materials))
+    seed = int(scenario.seed + fill.seed_offset)
+    distribution = ve.psd.from_dict(psd.to_dict())
+    density = scenario.materials[fill.material].density_kgpm3
+    if fill.count is not None:
+        diameters = distribution.sample_diameters_m(count=int(fill.count), seed=seed)
+        amount_field, amount = "fill.count", fill.count
+    else:
+        diameters = distribution.sample_diameters_m(mass_kg=float(fill.mass_kg), density_kgpm3=density, seed=seed)
+        amount_field, amount = "fill.mass_kg", fill.mass_kg
+    radii = 0.5 * np.asarray(diameters, dtype=np.float64)
+    if radii.size == 0:
+        raise FieldError(amount_field, amount, "enough for at least one grain")
+    container = scenario.container
+    radius_m = 0.5 * container.diameter_m
+    column = fill.column
+    bottom = float(column.z_bottom_m)
+    if column.height_m is not None:
+        height = float(column.height_m)
+    else:
+        height = ve.insertion.region_height_for(radii, radius_m=radius_m, packing_fraction=column.packing_fraction)
+    top = bottom + height
+    if top > container.height_m:
+        raise FieldError(amount_field, amount, f"a fill whose insertion column fits below container.height_m = "
+                         f"{container.height_m:g} m", f"the sampled grains need a column up to {top:.4g} m")
+    region = ve.insertion.CylinderRegion(radius_m, bottom, top)
+    place_seed = (seed * SAMPLE_SEED_MIX + 1) % 2**64
+    try:
+        positions = ve.insertion.place_without_overlap(radii, region, seed=place_seed)
+    except (ValueError, RuntimeError) as exc:
+        raise FieldError(amount_field, amount, "a fill that fits without overlap in its insertion column",
+                         f"{exc} (raise fill.column.height_m or lower fill.column.packing_fraction)") from None
+    return FillPlan(radii_m=radii, positions_m=positions, material=fill.material, column_bottom_m=bottom,
+                    column_top_m=top)
+
+
+def add_fill(world: Any, ids: WorldIds, plan: FillPlan) -> np.ndarray:
+    """Add the planned grains (at rest); returns their indices."""
+    return world.add_spheres(plan.positions_m, plan.radii_m, material=ids.materials[plan.material])
+
+
+def set_time_step(world: Any, time_step: TimeStep) -> float:
+    """Set dt_s: the fixed value (rejected above the engine's stable limit, naming time_step.dt_s) or
+    critical_fraction x critical_dt_s(). Needs the grains (the limit depends on the smallest one). Returns dt_s."""
+    limit = float(world.critical_dt_s())
+    if time_step.dt_s is not None:
+        if not time_step.dt_s <= limit:
+            raise FieldError("time_step.dt_s", time_step.dt_s, f"<= {limit:.4g} s (the engine's stable limit "
+                             "critical_dt_s() for these materials and the smallest grain)")
+        world.dt_s = float(time_step.dt_s)
+    else:
+        world.dt_s = float(time_step.critical_fraction) * limit
+    return float(world.dt_s)
+
+
+def critical_dt_s(scenario: Scenario) -> float:
+    """The engine's stable limit for this scenario before any grain exists: a probe world with the scenario's
+    materials, cylinder and one grain of the PSD's smallest diameter (the limit's worst case)."""
+    world, ids = build_world(scenario, threads=1)
+    r_min = 0.5 * scenario.psd.min_diameter_m
+    world.add_sphere((0.0, 0.0, 0.5 * scenario.container.height_m), r_min,
+                     material=ids.materials[scenario.fill.material])
+    return float(world.critical_dt_s())
+
+
+def check_time_step(scenario: Scenario) -> None:
+    """Reject a fixed dt_s above the stable limit at load time (FieldError naming time_step.dt_s)."""
+    if scenario.time_step.dt_s is None:
+        return
+    limit = critical_dt_s(scenario)
+    if not scenario.time_step.dt_s <= limit:
+        raise FieldError("time_step.dt_s", scenario.time_step.dt_s,
+                         f"<= {limit:.4g} s (the engine's stable limit critical_dt_s() for these materials and the "
+                         "smallest grain of the PSD)")
