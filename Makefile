@@ -72,8 +72,9 @@ $(STAMPS)/packages: $(STAMPS)/interfaces $(STAMPS)/engine $(PACKAGE_SOURCES)
 	$(PIP) install --quiet --disable-pip-version-check --no-build-isolation --no-deps $(PACKAGE_DIRS)
 	@touch $@
 
+# The default experiment through the public ROS interfaces: load, pour, bulk reading, taps with readings, report.
 demo: setup
-	$(VENV)/bin/vtap demo
+	$(VENV)/bin/vtap run scenarios/default.yaml
 
 test: setup
 	ctest --test-dir build/engine --output-on-failure -j $(JOBS)

@@ -1,22 +1,24 @@
-# default — the demo experiment (`make demo`, `vtap run scenarios/default.yaml`).
+# default — the demo experiment (`make demo` runs `vtap run scenarios/default.yaml`).
 #
-# What it is: a tapped-density test of about 1700 glass-like spheres of 2 +/- 0.2 mm (18 g) in a 24 mm graduated
-# cylinder (D/d = 12), on the paper's machine: the eccentric-plate tapper of Ferrez et al., 3 mm drop at 4 Hz.
-# The grains are poured from a loose column, settle, are read once (bulk volume), then tapped with readings after
-# 5, 10 and 20 taps; the pharmacopoeia rule adds 10 taps at a time while successive volumes still differ by more
-# than 1 %, at most 30 taps in all.
+# What it is: a tapped-density test of 400 glass-like spheres of 2 +/- 0.2 mm in an 18 mm graduated cylinder
+# (D/d = 9), on the paper's machine: the eccentric-plate tapper of Ferrez et al., 3 mm drop at 4 Hz. The grains are
+# poured from a loose column, settle, are read once (bulk volume), then tapped with readings after 2, 5 and 10 taps;
+# the pharmacopoeia rule adds 5 taps at a time while successive volumes still differ by more than 1 %, at most 15
+# taps in all.
 #
-# Why these numbers: it must finish (pour + taps) in about two minutes on 2 cores. Young's modulus is softened to
-# 5e7 Pa (real glass: ~6e10 Pa), which gives a stable time step near 1e-5 s; the packing hardly depends on E at
-# this softness (overlaps stay far below 1 % of a diameter). A 20-30 tap program is 5-7.5 s of sim time.
+# Why these numbers: pour + taps must finish in about two minutes on 2 cores. Young's modulus is softened to 5e7 Pa
+# (real glass: ~6e10 Pa); the engine's accepted time step for it is ~1.7 us (it resolves every impact with enough
+# steps for the restitution to be right within 1 %), so a 10-15 tap program (2.5-3.75 s of sim time) is 1.5-2.2
+# million steps. The step is used at the accepted limit (critical_fraction 1.0).
 #
-# What to expect: a poured (bulk) packing fraction near 0.58-0.60 in the core, an apparent (instrument) packing
-# lower than that (the wall and the rough free surface cost volume at D/d = 12), and a few percent of compaction
-# over the taps; a Hausner ratio around 1.02-1.06 (spheres flow "excellent"). Numbers vary with the seed.
+# What to expect: a poured (bulk) packing fraction near 0.57-0.60 in the core, an apparent (instrument) packing
+# lower than that (the wall and the rough free surface cost volume at D/d = 9), and a few percent of compaction over
+# the taps; a Hausner ratio of a few percent above 1 (spheres flow "excellent"). A bed only ~5 grains deep is a demo,
+# not a measurement: see scenarios documented as validation cases for numbers to compare with the literature.
 name: default
 description: >-
-  Demo: ~1700 spheres of 2 +/- 0.2 mm (18 g) poured into a 24 mm cylinder and tapped on the paper's
-  3 mm / 4 Hz eccentric-plate machine, readings after 5, 10 and 20 taps.
+  Demo: 400 spheres of 2 +/- 0.2 mm poured into an 18 mm cylinder and tapped on the paper's 3 mm / 4 Hz
+  eccentric-plate machine, readings after 2, 5 and 10 taps.
 seed: 1
 contact_model: hertz_mindlin
 materials:
@@ -34,8 +36,8 @@ materials:
     restitution: 0.5
     friction: 0.3
 container:
-  diameter_m: 0.024
-  height_m: 0.12
+  diameter_m: 0.018
+  height_m: 0.08
   material: steel_soft
 psd:
   kind: normal
@@ -45,19 +47,19 @@ psd:
   max_m: 2.4e-3
 fill:
   material: glass_soft
-  mass_kg: 0.018     # ~1700 grains
+  count: 400
   column:
-    packing_fraction: 0.25   # a loose cloud ~70 mm tall, inside the 120 mm wall
+    packing_fraction: 0.25   # a loose cloud ~30 mm tall, inside the 80 mm wall
   settle:
     kinetic_energy_per_grain_j: 1.0e-10   # ~1e-4 of m g d for a 2 mm grain: nothing visibly moves any more
     min_time_s: 0.1
-    max_time_s: 2.0
+    max_time_s: 1.5
 tap:
   profile: paper_3mm_4hz
-  schedule: [5, 10, 20]
-  extension_taps: 10
+  schedule: [2, 5, 10]
+  extension_taps: 5
   extension_tolerance_percent: 1.0
-  max_taps: 30
+  max_taps: 15
 measurement:
   layer_thickness_m: 2.0e-3
   wall_exclusion_m: 4.0e-3
@@ -67,4 +69,4 @@ outputs:
   particle_publish_period_s: 0.02
   metrics_period_s: 0.1
 time_step:
-  critical_fraction: 0.5
+  critical_fraction: 1.0

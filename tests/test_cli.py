@@ -10,7 +10,8 @@ VTAP = pathlib.Path(sys.prefix) / "bin" / "vtap"
 def test_help_lists_the_subcommands():
     out = subprocess.run([str(VTAP), "--help"], capture_output=True, text=True, timeout=60)
     assert out.returncode == 0, out.stderr
-    assert "doctor" in out.stdout and "demo" in out.stdout
+    for command in ("doctor", "run", "up", "node"):
+        assert command in out.stdout
 
 
 def test_doctor_passes_and_reports_versions():
@@ -23,7 +24,10 @@ def test_doctor_passes_and_reports_versions():
     assert "CGAL" in out.stdout
 
 
-def test_make_demo_exits_zero():
+def test_make_demo_runs_the_default_tap_test():
+    # The README's first command: the default experiment end to end (pour, bulk reading, taps, report), about
+    # two to three minutes here. It must succeed and print the tester's report.
     out = subprocess.run(["make", "--no-print-directory", "demo"], cwd=REPO, capture_output=True, text=True,
-                         timeout=900)
+                         timeout=1200)
     assert out.returncode == 0, out.stdout[-3000:] + out.stderr[-3000:]
+    assert "Hausner ratio" in out.stdout and "tapped density" in out.stdout

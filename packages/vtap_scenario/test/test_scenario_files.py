@@ -35,8 +35,9 @@ def test_scenario_file_is_documented_at_its_top(path):
 def test_default_is_the_documented_demo():
     s = vtap_scenario.load(REPO / "scenarios" / "default.yaml")
     grains = feasibility.fill_solid_volume_m3(s) / (3.141592653589793 / 6 * s.psd.mean_cube_diameter_m3)
-    assert 1500 <= grains <= 2500
-    assert s.tap.profile == "paper_3mm_4hz" and 20 <= s.tap.max_taps <= 40
+    # Sized for `make demo` to finish in about two minutes on 2 cores (see the file's header).
+    assert 300 <= grains <= 800
+    assert s.tap.profile == "paper_3mm_4hz" and 10 <= s.tap.max_taps <= 20
     assert s.grain_material.youngs_modulus_pa == 5e7
 
 
