@@ -35,8 +35,11 @@ def test_fill_check_predicts_the_engines_insertion_column():
     from vtap_scenario import feasibility, load
 
     s = load(Path(__file__).resolve().parents[3] / "scenarios" / "default.yaml")
-    d = engine_psd.from_dict(s.psd.to_dict()).sample_diameters_m(
-        mass_kg=s.fill.mass_kg, density_kgpm3=s.grain_material.density_kgpm3, seed=s.fill_seed)
+    if s.fill.count is not None:  # by count the check uses the PSD's mean grain volume (sampling error ~1.5 % here)
+        amount = {"count": s.fill.count}
+    else:
+        amount = {"mass_kg": s.fill.mass_kg, "density_kgpm3": s.grain_material.density_kgpm3}
+    d = engine_psd.from_dict(s.psd.to_dict()).sample_diameters_m(**amount, seed=s.fill_seed)
     radius_m = s.container.diameter_m / 2
     engine_h = insertion.region_height_for(d / 2, radius_m=radius_m, packing_fraction=s.fill.column.packing_fraction)
     ours_h = feasibility.fill_solid_volume_m3(s) / (s.fill.column.packing_fraction * math.pi * radius_m**2) \
