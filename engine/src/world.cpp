@@ -133,54 +133,48 @@ std::size_t World::add_spheres(const double* xyz, const double* radii, std::size
     return first;
 }
 
+int World::attach_wall(std::unique_ptr<Wall> wall, WallSpec spec, int material) {
+    wall->material = material;
+    spec.material = material;
+    wall_specs_.push_back(spec);  // what a checkpoint needs to rebuild the wall
+    walls_.push_back(std::move(wall));
+    invalidate_contacts();
+    return static_cast<int>(walls_.size()) - 1;
+}
+
 int World::add_plane(const Vec3& point_m, const Vec3& normal, int material) {
     validate_material_id(material, "material");
     auto wall = std::make_unique<PlaneWall>(point_m, normal);  // validates
-    wall->material = material;
     WallSpec spec;
     spec.kind = WallSpec::Kind::plane;
     for (int k = 0; k < 3; ++k) {
         spec.p[k] = point_m[k];
         spec.p[3 + k] = normal[k];
     }
-    spec.material = material;
-    wall_specs_.push_back(spec);
-    walls_.push_back(std::move(wall));
-    invalidate_contacts();
-    return static_cast<int>(walls_.size()) - 1;
+    return attach_wall(std::move(wall), spec, material);
 }
 
 int World::add_cylinder(double radius_m, double z_bottom_m, double height_m, bool closed_bottom, int material,
                         double axis_x_m, double axis_y_m) {
     validate_material_id(material, "material");
     auto wall = std::make_unique<CylinderWall>(radius_m, z_bottom_m, height_m, closed_bottom, axis_x_m, axis_y_m);
-    wall->material = material;
     WallSpec spec;
     spec.kind = WallSpec::Kind::cylinder;
     const double p[6] = {radius_m, z_bottom_m, height_m, axis_x_m, axis_y_m, 0.0};
     std::copy(p, p + 6, spec.p);
     spec.closed_bottom = closed_bottom;
-    spec.material = material;
-    wall_specs_.push_back(spec);
-    walls_.push_back(std::move(wall));
-    invalidate_contacts();
-    return static_cast<int>(walls_.size()) - 1;
+    return attach_wall(std::move(wall), spec, material);
 }
 
 int World::add_cone(double z_bottom_m, double radius_bottom_m, double z_top_m, double radius_top_m, int material,
                     double axis_x_m, double axis_y_m) {
     validate_material_id(material, "material");
     auto wall = std::make_unique<ConeWall>(z_bottom_m, radius_bottom_m, z_top_m, radius_top_m, axis_x_m, axis_y_m);
-    wall->material = material;
     WallSpec spec;
     spec.kind = WallSpec::Kind::cone;
     const double p[6] = {z_bottom_m, radius_bottom_m, z_top_m, radius_top_m, axis_x_m, axis_y_m};
     std::copy(p, p + 6, spec.p);
-    spec.material = material;
-    wall_specs_.push_back(spec);
-    walls_.push_back(std::move(wall));
-    invalidate_contacts();
-    return static_cast<int>(walls_.size()) - 1;
+    return attach_wall(std::move(wall), spec, material);
 }
 
 void World::set_container_trajectory(std::vector<double> t_s, std::vector<double> z_m, std::vector<double> vz_mps) {

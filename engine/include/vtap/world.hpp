@@ -151,6 +151,8 @@ public:
     static std::unique_ptr<World> load(const std::string& path);
 
 private:
+    // Registers a validated wall with its checkpoint description; the common tail of add_plane/cylinder/cone.
+    int attach_wall(std::unique_ptr<Wall> wall, WallSpec spec, int material);
     struct PairResult {
         Vec3 force_on_i_n;
         Vec3 torque_on_i_nm;
