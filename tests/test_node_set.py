@@ -96,6 +96,9 @@ def test_pour_publishes_clock_particles_pose_and_metrics(lab):
     (tiny_goal(frequency_hz=50.0), "frequency_hz"),
     (tiny_goal(profile="usp_999"), "profile"),
     (tiny_goal(tap_schedule=[]), "tap_count"),
+    (tiny_goal(lift_shape="square"), "lift_shape"),
+    (tiny_goal(lift_fraction=1.5), "lift_fraction"),
+    (tiny_goal(impact_duration_s=math.nan), "impact_duration_s"),
 ])
 def test_bad_goals_are_refused_with_the_field(lab, goal, field):
     status, result = lab.run_taps(goal, timeout_s=30)

@@ -3,11 +3,12 @@
     .venv/bin/python engine/bench/bench_engine.py [--quick] [--steps N] [--cache DIR]
 
 Beds (Hertz-Mindlin with history, e = 0.5, mu = 0.5, E = 5e6 Pa (trimodal 2e7), 2500 kg/m^3, closed cylinder):
-  mono     2 mm grains; 1e4 grains in a 36 mm cylinder (the peers' P1), 1e5 in a 76 mm one
-  trimodal 35:5:1 diameters (3.5 / 0.5 / 0.1 mm) at 70:20:10 by mass (~98 % fines by count); the cylinder is sized
-           so the bed is about one cylinder diameter tall
+  mono     2 mm grains; 1e4 grains in a 36 mm cylinder (the peers' P1), 1e5 in a 100 mm one (the paper's case 1)
+  trimodal 35:5:1 diameters (21 / 3 / 0.6 mm) at 70:20:10 by mass (~98.5 % fines by count: 1e4 grains hold one
+           coarse grain, 1e5 hold 13); the cylinder is sized so the bed is about one cylinder diameter tall
 --quick: only the 1e4 beds and fewer steps. Beds are poured once and cached (checkpoints) under build/bench-cache/;
-pouring is the slow part (the trimodal bed's step is set by the 0.1 mm fines).
+pouring is the slow part (the trimodal bed's step, ~0.9 us, is set by the 0.6 mm fines). A pour saves its checkpoint
+every --save-every-s of wall time, so an interrupted pour goes on with --resume.
 Each measurement runs in a fresh subprocess so the RSS delta (after loading and stepping, minus a bare interpreter
 with vtap_engine imported) is the world's own memory.
 """
@@ -27,8 +28,12 @@ HERE = Path(__file__).resolve().parent
 DEFAULT_CACHE = HERE.parent.parent / "build" / "bench-cache"
 
 MATERIAL = dict(density_kgpm3=2500.0, youngs_modulus_pa=5e6, poisson_ratio=0.3, restitution=0.5, friction=0.5)
-# The 0.1 mm fines of the trimodal mix overlap more than 0.1 r on landing at E = 5e6 Pa: stiffer there.
+# A 21 mm grain resting on ~10 fines of 0.6 mm squeezes them by ~8 % of their radius at E = 5e6 Pa, at the
+# blow-up guard: stiffer there (3 %).
 YOUNGS_MODULUS_PA = {"mono": 5e6, "trimodal": 2e7}
+# Random sequential addition jams near 0.38 for equal spheres; the fines of the trimodal mix fill the gaps between
+# the big ones, so it is inserted denser (shorter fall, shorter pour).
+INSERTION_PACKING_FRACTION = {"mono": 0.3, "trimodal": 0.45}
 
 
 def rss_bytes() -> int:
@@ -42,16 +47,16 @@ def bed_geometry(kind: str, n: int) -> tuple[float, object]:
 
     if kind == "mono":
         spec = psd.Multimodal(diameters_m=[2e-3], mass_fractions=[1.0])
-        radius = 0.018 if n <= 20000 else 0.038
+        radius = 0.018 if n <= 20000 else 0.050
         return radius, spec
-    spec = psd.Multimodal(diameters_m=[3.5e-3, 0.5e-3, 0.1e-3], mass_fractions=[70, 20, 10])
+    spec = psd.Multimodal(diameters_m=[21e-3, 3e-3, 0.6e-3], mass_fractions=[70, 20, 10])
     # solid volume of n grains, bed about one diameter tall at a packing fraction of ~0.65
     solid = n * math.pi / 6 * spec.moment(3)
     radius = (solid / (0.65 * 2 * math.pi)) ** (1 / 3)
     return max(radius, 2.5e-3), spec
 
 
-def pour(kind: str, n: int, path: Path, budget_s: float, threads: int) -> None:
+def pour(kind: str, n: int, path: Path, budget_s: float, threads: int, save_every_s: float) -> None:
     """Pour (or, if a cached unsettled bed exists, keep settling it) for at most budget_s of wall time."""
     import vtap_engine as ve
     from vtap_engine import insertion
@@ -66,29 +71,64 @@ def pour(kind: str, n: int, path: Path, budget_s: float, threads: int) -> None:
         w.add_cylinder(radius_m=radius, z_bottom_m=0.0, height_m=1.0, closed_bottom=True, material=m)
         diameters = spec.sample_diameters_m(count=n, seed=3)
         radii = 0.5 * diameters
-        height = insertion.region_height_for(radii, radius, packing_fraction=0.3)
+        height = insertion.region_height_for(radii, radius, packing_fraction=INSERTION_PACKING_FRACTION[kind])
         xyz = insertion.place_without_overlap(radii, insertion.CylinderRegion(radius, 0.0, height), seed=4)
         w.add_spheres(xyz, radii, material=m)
         w.dt_s = w.critical_dt_s()
         if kind == "trimodal":
-            # A 3.5 mm grain landing on a 0.1 mm fine squeezes it by ~r_fine at these moduli (m* ~ the big grain's
-            # mass): the default blow-up guard (0.1 r) would stop the pour. The benchmark is about cost, not that.
-            w.max_overlap_ratio = 1.0
+            # A 21 mm grain landing on a 0.6 mm fine can squeeze it past the default guard (0.1 r) for a moment
+            # (m* ~ the fine's mass, but the big grain keeps pushing). The benchmark is about cost; the largest
+            # overlap of the settled bed is reported with it.
+            w.max_overlap_ratio = 0.5
     grain_ke = 0.5 * float(w.masses.mean()) * 1e-3**2  # mean grain at 1 mm/s
     t0 = time.time()
     settled = False
+    last_status = last_save = t0
+
+    def save() -> None:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        w.save(str(path))
+        meta = dict(kind=kind, n=n, settled=settled, sim_time_s=w.time_s, wall_s=time.time() - t0, dt_s=w.dt_s,
+                    cylinder_radius_m=radius, max_overlap_ratio=max_overlap_ratio(w),
+                    grains_per_diameter=grains_per_diameter(w))
+        path.with_suffix(".json").write_text(json.dumps(meta))
+
     while time.time() - t0 < budget_s:
         w.step(2000)
-        if w.kinetic_energy_j() / w.n_particles < grain_ke:
+        ke_per_grain = w.kinetic_energy_j() / w.n_particles
+        if ke_per_grain < grain_ke:
             settled = True
             break
-    path.parent.mkdir(parents=True, exist_ok=True)
-    w.save(str(path))
-    meta = dict(kind=kind, n=n, settled=settled, sim_time_s=w.time_s, wall_s=time.time() - t0, dt_s=w.dt_s,
-                cylinder_radius_m=radius)
-    path.with_suffix(".json").write_text(json.dumps(meta))
+        if time.time() - last_save > save_every_s:
+            last_save = time.time()
+            save()
+        if time.time() - last_status > 60.0:  # a pour of 1e5 grains takes tens of minutes: show it moves
+            last_status = time.time()
+            print(f"    t = {w.time_s:.3f} s simulated, {last_status - t0:.0f} s wall, kinetic energy per grain "
+                  f"{ke_per_grain / grain_ke:.3g} x the settle threshold, max speed {w.max_speed_mps():.3g} m/s",
+                  flush=True)
+    save()
     print(f"  poured {kind} {n}: settled={settled} after {w.time_s:.3f} s simulated, {time.time() - t0:.0f} s wall",
           flush=True)
+
+
+def max_overlap_ratio(w) -> float:
+    """Largest grain-grain overlap of the last force evaluation, as a fraction of the smaller radius."""
+    import numpy as np
+
+    c = w.contacts()
+    if len(c["i"]) == 0:
+        return 0.0
+    r = w.radii
+    return float(np.max(c["overlap_m"] / np.minimum(r[c["i"]], r[c["j"]])))
+
+
+def grains_per_diameter(w) -> dict:
+    """Realized count per diameter (sampling n grains by mass fractions rounds the rare coarse ones)."""
+    import numpy as np
+
+    d, count = np.unique(np.round(2.0 * w.radii, 9), return_counts=True)
+    return {f"{1e3 * di:g} mm": int(ci) for di, ci in zip(d, count, strict=True)}
 
 
 def measure(path: str, threads: int, steps: int) -> dict:
@@ -129,10 +169,12 @@ def main() -> None:
     ap.add_argument("--cache", type=Path, default=DEFAULT_CACHE)
     ap.add_argument("--pour-budget-s", type=float, default=None, help="wall-clock budget per bed pour")
     ap.add_argument("--kinds", default="mono,trimodal")
+    ap.add_argument("--sizes", default=None, help="comma-separated grain counts (default 10000,100000; --quick 10000)")
     ap.add_argument("--pour-threads", type=int, default=1,
                     help="threads while pouring (default 1: safe on a shared machine; 0 = all cores)")
     ap.add_argument("--resume", action="store_true", help="keep settling cached beds that are not settled yet")
     ap.add_argument("--pour-only", action="store_true", help="only pour / settle the beds, measure nothing")
+    ap.add_argument("--save-every-s", type=float, default=600.0, help="checkpoint a running pour this often (wall)")
     ap.add_argument("--omp-passive", action="store_true",
                     help="force OMP_WAIT_POLICY=PASSIVE (vtap_engine's default unless the variable is set; "
                          "run with OMP_WAIT_POLICY=ACTIVE to measure spinning threads)")
@@ -143,7 +185,8 @@ def main() -> None:
         print(json.dumps(measure(path, int(threads), int(steps))))
         return
 
-    sizes = [10_000] if args.quick else [10_000, 100_000]
+    sizes = ([int(x) for x in args.sizes.split(",")] if args.sizes
+             else [10_000] if args.quick else [10_000, 100_000])
     steps = args.steps or (500 if args.quick else 2000)
     budget = args.pour_budget_s or (300.0 if args.quick else 3600.0)
     rows = []
@@ -153,7 +196,7 @@ def main() -> None:
             meta_path = path.with_suffix(".json")
             if not path.exists() or (args.resume and not json.loads(meta_path.read_text())["settled"]):
                 print(f"pouring {kind} bed of {n} grains (cached at {path}) ...", flush=True)
-                pour(kind, n, path, budget, args.pour_threads)
+                pour(kind, n, path, budget, args.pour_threads, args.save_every_s)
             meta = json.loads(meta_path.read_text())
             if args.pour_only:
                 continue

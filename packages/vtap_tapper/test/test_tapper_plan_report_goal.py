@@ -52,6 +52,9 @@ GOOD = dict(profile="paper_3mm_4hz", tap_count=0, tap_schedule=[2, 4], amplitude
     ({"tap_schedule": [4, 2]}, "tap_schedule[1]"), ({"tap_schedule": []}, "tap_count"),
     ({"max_taps": 3}, "max_taps"), ({"extension_tolerance_percent": -1.0}, "extension_tolerance_percent"),
     ({"profile": "custom"}, "amplitude_m"),
+    ({"lift_shape": "square"}, "lift_shape"), ({"lift_fraction": 0.99}, "lift_fraction"),
+    ({"lift_fraction": math.inf}, "lift_fraction"), ({"impact_duration_s": 0.1}, "impact_duration_s"),
+    ({"impact_duration_s": -1e-3}, "impact_duration_s"),
 ])
 def test_bad_goals_name_the_field(change, field):
     with pytest.raises(FieldError) as err:
@@ -66,3 +69,10 @@ def test_zero_keeps_the_preset_and_defaults():
     assert g.program.schedule == (2, 4) and g.program.max_taps == 8
     g = validate_goal(**{**GOOD, "tap_schedule": [], "tap_count": 5, "max_taps": 0, "profile": ""})
     assert g.program.schedule == (5,) and g.profile.name == "paper_3mm_4hz"
+    assert (g.profile.lift_shape, g.profile.lift_fraction, g.profile.impact_duration_s) == ("cosine", 0.75, 1e-3)
+
+
+def test_the_goal_sets_the_cam_cycle():
+    g = validate_goal(**GOOD, lift_shape="cycloidal", lift_fraction=0.5, impact_duration_s=2e-3)
+    assert (g.profile.lift_shape, g.profile.lift_fraction, g.profile.impact_duration_s) == ("cycloidal", 0.5, 2e-3)
+    assert g.profile.amplitude_m == 3e-3  # the rest stays the preset's

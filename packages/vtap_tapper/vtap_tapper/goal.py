@@ -35,13 +35,17 @@ def _optional_positive(name: str, value: float) -> Optional[float]:
 
 def validate_goal(profile: str, tap_count: int, tap_schedule: Sequence[int], amplitude_m: float,
                   frequency_hz: float, extension_taps: int, extension_tolerance_percent: float, max_taps: int,
-                  default_profile: str = "paper_3mm_4hz", gravity_mps2: float = 9.81) -> ValidGoal:
+                  default_profile: str = "paper_3mm_4hz", gravity_mps2: float = 9.81, lift_shape: str = "",
+                  lift_fraction: float = 0.0, impact_duration_s: float = 0.0) -> ValidGoal:
     name = profile or default_profile
     if name not in PROFILE_NAMES:
         raise FieldError("profile", profile, "one of " + ", ".join(PROFILE_NAMES))
     amplitude = _optional_positive("amplitude_m", amplitude_m)
     frequency = _optional_positive("frequency_hz", frequency_hz)
-    p = resolve_profile(name, amplitude_m=amplitude, frequency_hz=frequency, gravity_mps2=gravity_mps2)
+    fraction = _optional_positive("lift_fraction", lift_fraction)
+    impact = _optional_positive("impact_duration_s", impact_duration_s)
+    p = resolve_profile(name, amplitude_m=amplitude, frequency_hz=frequency, lift_shape=lift_shape or None,
+                        lift_fraction=fraction, impact_duration_s=impact, gravity_mps2=gravity_mps2)
     schedule = tuple(int(n) for n in tap_schedule)
     if not schedule:
         if int(tap_count) < 1:

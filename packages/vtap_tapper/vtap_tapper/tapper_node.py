@@ -162,7 +162,8 @@ class TapperNode(Node):
             valid = validate_goal(g.profile, g.tap_count, list(g.tap_schedule), g.amplitude_m, g.frequency_hz,
                                   g.extension_taps, g.extension_tolerance_percent, g.max_taps,
                                   default_profile=self.get_parameter("default_profile").value,
-                                  gravity_mps2=self.get_parameter("gravity_mps2").value)
+                                  gravity_mps2=self.get_parameter("gravity_mps2").value, lift_shape=g.lift_shape,
+                                  lift_fraction=g.lift_fraction, impact_duration_s=g.impact_duration_s)
         except (FieldError, ValueError) as exc:
             return self._abort(goal_handle, result, f"rejected: {exc}")
         if not self._busy.acquire(blocking=False):

@@ -30,7 +30,9 @@ def _goal_from_scenario(scenario) -> Any:
 
     t = scenario.tap
     return RunTaps.Goal(profile=t.profile, tap_schedule=list(t.schedule), amplitude_m=float(t.amplitude_m),
-                        frequency_hz=float(t.frequency_hz), extension_taps=int(t.extension_taps),
+                        frequency_hz=float(t.frequency_hz), lift_shape=t.lift_shape or "",
+                        lift_fraction=float(t.lift_fraction or 0.0),
+                        impact_duration_s=float(t.impact_duration_s or 0.0), extension_taps=int(t.extension_taps),
                         extension_tolerance_percent=float(t.extension_tolerance_percent), max_taps=int(t.max_taps))
 
 
