@@ -65,13 +65,13 @@ if(VTAP_ENGINE_TESTS)
   endif()
 endif()
 
-# ---- benchmarks (optional) -------------------------------------------------------------------------------------
+# ---- benchmarks (optional) ----------------------------------------------------------------------------------------
+# Plain drivers (each bench/*.cpp has its own main), e.g. profile_step for perf/callgrind with symbols.
 if(VTAP_ENGINE_BENCH)
-  find_package(benchmark REQUIRED)
   file(GLOB VTAP_BENCH_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp")
   foreach(_src ${VTAP_BENCH_SOURCES})
     get_filename_component(_name "${_src}" NAME_WE)
     add_executable(${_name} "${_src}")
-    target_link_libraries(${_name} PRIVATE vtap_core benchmark::benchmark benchmark::benchmark_main)
+    target_link_libraries(${_name} PRIVATE vtap_core)
   endforeach()
 endif()

@@ -31,9 +31,8 @@ MATERIAL = dict(density_kgpm3=2500.0, youngs_modulus_pa=5e6, poisson_ratio=0.3, 
 # A 21 mm grain resting on ~10 fines of 0.6 mm squeezes them by ~8 % of their radius at E = 5e6 Pa, at the
 # blow-up guard: stiffer there (3 %).
 YOUNGS_MODULUS_PA = {"mono": 5e6, "trimodal": 2e7}
-# Random sequential addition jams near 0.38 for equal spheres; the fines of the trimodal mix fill the gaps between
-# the big ones, so it is inserted denser (shorter fall, shorter pour).
-INSERTION_PACKING_FRACTION = {"mono": 0.3, "trimodal": 0.45}
+# Random sequential addition reaches ~0.3 quickly (it jams near 0.38 for equal spheres).
+INSERTION_PACKING_FRACTION = 0.3
 
 
 def rss_bytes() -> int:
@@ -58,6 +57,7 @@ def bed_geometry(kind: str, n: int) -> tuple[float, object]:
 
 def pour(kind: str, n: int, path: Path, budget_s: float, threads: int, save_every_s: float) -> None:
     """Pour (or, if a cached unsettled bed exists, keep settling it) for at most budget_s of wall time."""
+    import numpy as np
     import vtap_engine as ve
     from vtap_engine import insertion
 
@@ -71,9 +71,22 @@ def pour(kind: str, n: int, path: Path, budget_s: float, threads: int, save_ever
         w.add_cylinder(radius_m=radius, z_bottom_m=0.0, height_m=1.0, closed_bottom=True, material=m)
         diameters = spec.sample_diameters_m(count=n, seed=3)
         radii = 0.5 * diameters
-        height = insertion.region_height_for(radii, radius, packing_fraction=INSERTION_PACKING_FRACTION[kind])
-        xyz = insertion.place_without_overlap(radii, insertion.CylinderRegion(radius, 0.0, height), seed=4)
-        w.add_spheres(xyz, radii, material=m)
+        if kind == "trimodal":
+            # Size classes in stacked bands, biggest lowest: a 21 mm grain (43 000 fines' mass) landing on a bed of
+            # soft fines squeezes them past half their radius; landing on the base it deforms by ~5 %. The fines
+            # rain in around the big grains afterwards. (The bed is stratified, coarse at the bottom: it is a bed
+            # for measuring cost, not a model of a mixed pour.)
+            radii = np.sort(radii)[::-1]
+            bands = [radii[np.isclose(radii, r)] for r in np.unique(radii)[::-1]]
+        else:
+            bands = [radii]
+        z0, parts = 0.0, []
+        for k, band in enumerate(bands):
+            height = insertion.region_height_for(band, radius, packing_fraction=INSERTION_PACKING_FRACTION)
+            parts.append(insertion.place_without_overlap(band, insertion.CylinderRegion(radius, z0, z0 + height),
+                                                         seed=4 + k))
+            z0 += height
+        w.add_spheres(np.concatenate(parts), radii, material=m)
         w.dt_s = w.critical_dt_s()
         if kind == "trimodal":
             # A 21 mm grain landing on a 0.6 mm fine can squeeze it past the default guard (0.1 r) for a moment
