@@ -21,6 +21,7 @@ export RERUN_TELEMETRY_ENABLED := false
 unexport _ROS_WHEELS_BOOTSTRAP_COMPLETE
 
 INTERFACE_SOURCES := $(shell find msgs_config/vtap_interfaces -type f)
+SIM_INTERFACE_SOURCES := $(shell find msgs_config/simulation_interfaces -type f)
 ENGINE_SOURCES    := $(shell find engine/CMakeLists.txt engine/pyproject.toml engine/include engine/src engine/bindings \
                        engine/python engine/tests/cpp engine/bench -type f -not -name '*.pyc' 2>/dev/null)
 PACKAGE_DIRS      := $(sort $(dir $(wildcard packages/*/setup.py)))
@@ -60,6 +61,14 @@ $(STAMPS)/interfaces: $(STAMPS)/venv $(INTERFACE_SOURCES)
 	cmake --install build/vtap_interfaces > /dev/null
 	@touch $@
 
+# 3b. The standard simulator API (simulation_interfaces, not among the Jazzy wheels), built the same way.
+$(STAMPS)/simulation_interfaces: $(STAMPS)/venv $(SIM_INTERFACE_SOURCES)
+	cmake -S msgs_config/simulation_interfaces -B build/simulation_interfaces -G Ninja --log-level=WARNING \
+	  -DCMAKE_INSTALL_PREFIX=$(VENV) -DPython3_EXECUTABLE=$(PY) -DBUILD_TESTING=OFF -Wno-dev
+	cmake --build build/simulation_interfaces -j $(JOBS)
+	cmake --install build/simulation_interfaces > /dev/null
+	@touch $@
+
 # 4. The C++ engine and its Python module (scikit-build-core; build/engine is kept, so rebuilds are incremental).
 #    The same build also compiles the C++ unit tests that `make test` runs with ctest.
 $(STAMPS)/engine: $(STAMPS)/venv $(ENGINE_SOURCES)
@@ -68,7 +77,7 @@ $(STAMPS)/engine: $(STAMPS)/venv $(ENGINE_SOURCES)
 	@touch $@
 
 # 5. The ROS 2 Python packages (ament_python layout) and the `vtap` command.
-$(STAMPS)/packages: $(STAMPS)/interfaces $(STAMPS)/engine $(PACKAGE_SOURCES)
+$(STAMPS)/packages: $(STAMPS)/interfaces $(STAMPS)/simulation_interfaces $(STAMPS)/engine $(PACKAGE_SOURCES)
 	$(PIP) install --quiet --disable-pip-version-check --no-build-isolation --no-deps $(PACKAGE_DIRS)
 	@touch $@
 
