@@ -9,6 +9,7 @@
 
   <exec_depend>rclpy</exec_depend>
   <exec_depend>vtap_interfaces</exec_depend>
+  <exec_depend>simulation_interfaces</exec_depend>
   <exec_depend>vtap_scenario</exec_depend>
   <exec_depend>vtap_engine</exec_depend>
   <exec_depend>python3-numpy</exec_depend>

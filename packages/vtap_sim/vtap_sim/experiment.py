@@ -312,7 +312,8 @@ class Experiment:
         """Engine figures for /diagnostics (contacts, rebuilds, max overlap ratio, energy)."""
         w = self.world
         out: dict[str, Any] = {"mode": self.mode, "sim_time_s": self.time_s, "steps": int(w.step_count),
-                               "particles": int(w.n_particles), "dt_s": float(w.dt_s), "plate": self.plate.describe()}
+                               "particles": int(w.n_particles), "dt_s": repr(float(w.dt_s)),  # exact (N dt)
+                               "plate": self.plate.describe()}
         if w.n_particles:
             c = w.contacts()
             radii = np.asarray(w.radii)

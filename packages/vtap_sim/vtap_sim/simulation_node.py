@@ -9,7 +9,9 @@ Names (under vtap/ in the node's namespace, so /vtap/... by default): /clock (ro
 particles (sensor_msgs/PointCloud2: x, y, z, radius, vx, vy, vz float32, species uint32), packing_metrics
 (PackingMetrics, periodic and at every commanded reading), container_pose (geometry_msgs/PoseStamped),
 /diagnostics; subscribes plate_trajectory (PlateTrajectory). Services: load_scenario (LoadScenario), reset, pause,
-resume (std_srvs/Trigger), save_checkpoint, load_checkpoint (Checkpoint). Action: pour (Pour).
+resume (std_srvs/Trigger), save_checkpoint, load_checkpoint (Checkpoint). Action: pour (Pour). The standard
+simulator API (simulation_interfaces: get_simulator_features, step_simulation, simulate_steps, ...) is attached by
+vtap_sim.simulator_api.SimulatorApi.
 """
 from __future__ import annotations
 
@@ -38,6 +40,7 @@ from vtap_scenario import FieldError
 from vtap_sim import ros_conversions as conv
 from vtap_sim import world_builder
 from vtap_sim.experiment import POURING, READY, Experiment, PourFinished, ProgramFinished, Reading
+from vtap_sim.simulator_api import SimulatorApi
 
 QOS_CLOCK = QoSProfile(depth=1, reliability=ReliabilityPolicy.BEST_EFFORT, durability=DurabilityPolicy.VOLATILE)
 QOS_PARTICLES = QoSProfile(depth=2, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)
@@ -103,6 +106,7 @@ class SimulationNode(Node):
         self._rate_wall = time.monotonic()
         self._rate_sim = 0.0
         self._last_rate = (0.0, 0.0)
+        self._simulator_api: Optional[SimulatorApi] = None
 
         group = ReentrantCallbackGroup()
         self._clock_pub = self.create_publisher(Clock, "/clock", QOS_CLOCK)
@@ -124,6 +128,7 @@ class SimulationNode(Node):
         self.create_timer(IDLE_CLOCK_PERIOD_S, self._on_idle_clock, callback_group=group)
         self.create_timer(self.get_parameter("diagnostics_period_s").value, self._on_diagnostics,
                           callback_group=group)
+        self._simulator_api = SimulatorApi(self, group)
 
         path = self.get_parameter("scenario_path").value
         if path:
@@ -305,6 +310,8 @@ class SimulationNode(Node):
         t = exp.time_s
         self._next_particles_s = self._next_metrics_s = self._next_clock_s = t
         self._publish_clock(exp)
+        if self._simulator_api is not None:
+            self._simulator_api.on_reset()
 
     def _on_load_scenario(self, request: LoadScenario.Request, response: LoadScenario.Response):
         if bool(request.scenario_yaml) == bool(request.scenario_path):
@@ -322,15 +329,17 @@ class SimulationNode(Node):
         self._log(ok, f"load_scenario: {message}")
         return response
 
-    def _on_reset(self, _request: Trigger.Request, response: Trigger.Response):
+    def reset_world(self) -> tuple[bool, str]:
+        """Rebuild the loaded scenario's world (container empty, t = 0). Returns (ok, message)."""
         with self._lock:
             if self._experiment is None:
-                response.success, response.message = False, "no scenario is loaded"
-                return response
+                return False, "no scenario is loaded"
             scenario = self._experiment.scenario
-        ok, message, _ = self._load(lambda: scenario)
-        response.success = ok
-        response.message = f"reset: {scenario.name} rebuilt, container empty" if ok else message
+            ok, message, _ = self._load(lambda: scenario)
+        return ok, (f"reset: {scenario.name} rebuilt, container empty" if ok else message)
+
+    def _on_reset(self, _request: Trigger.Request, response: Trigger.Response):
+        response.success, response.message = self.reset_world()
         return response
 
     def _on_pause(self, _request: Trigger.Request, response: Trigger.Response):
