@@ -90,9 +90,9 @@ def summary_text(d: Dict[str, Any]) -> str:
 
 def run(args: argparse.Namespace) -> int:
     import vtap_scenario
-    from tqdm import tqdm
 
     from vtap_bringup.experiment_client import ClientError, ExperimentClient
+    from vtap_bringup.progress import TapProgress
     from vtap_bringup.supervisor import NodeExited, NodeSet
 
     try:
@@ -127,14 +127,10 @@ def run(args: argparse.Namespace) -> int:
         if poured.metrics.particle_count == 0:
             return 1
         goal = _goal_from_scenario(scenario)
-        with tqdm(total=int(scenario.tap.schedule[-1]), unit="tap", disable=args.quiet,
-                  desc="tapping") as bar:
+        # a bar on a terminal, periodic status lines in logs (vtap_bringup.progress)
+        with TapProgress(int(scenario.tap.schedule[-1]), disable=args.quiet) as progress:
             def on_feedback(fb) -> None:
-                if fb.taps_planned > bar.total:
-                    bar.total = fb.taps_planned
-                bar.n = fb.tap_index
-                bar.set_postfix_str(f"{fb.apparent_density_kgpm3 / 1000:.4f} g/mL, phi {fb.packing_fraction:.4f}")
-                bar.refresh()
+                progress.update(fb.tap_index, fb.taps_planned, fb.apparent_density_kgpm3, fb.packing_fraction)
             status, tapped = client.run_taps(goal, on_feedback=on_feedback)
         if status != STATUS_SUCCEEDED or not tapped.success:
             print(f"vtap run: tap program failed: {tapped.message}", file=sys.stderr)
