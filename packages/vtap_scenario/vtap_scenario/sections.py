@@ -64,10 +64,17 @@ class FillColumn:
 
 @dataclass(frozen=True, kw_only=True)
 class Settle:
-    """When the poured bed counts as settled: kinetic energy per grain below a threshold, after min_time_s."""
+    """When the poured bed counts as settled: after min_time_s, the mean kinetic energy per grain below a threshold
+    and no grain faster than max_speed_mps, both at every check for hold_time_s."""
 
     kinetic_energy_per_grain_j: float = spec(Number("J", gt=0.0, le=1.0),
                                              "settled below this mean kinetic energy per grain", default=1e-10)
+    max_speed_mps: float = spec(Number("m/s", gt=0.0, le=100.0),
+                                "and no grain faster than this (a few grains still falling onto a quiet bed)",
+                                default=0.05)
+    hold_time_s: float = spec(Number("s", ge=0.0, le=100.0),
+                              "both must hold at every check for this long (not a momentary lull on impact)",
+                              default=0.05)
     min_time_s: float = spec(Number("s", ge=0.0, le=1e3),
                              "do not test before this sim time (the grains start at rest, in the air)", default=0.1)
     max_time_s: float = spec(Number("s", gt=0.0, le=1e4), "give up settling (and report it) after this sim time",

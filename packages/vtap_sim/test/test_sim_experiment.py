@@ -111,3 +111,32 @@ def test_a_time_step_above_the_stable_limit_is_rejected_at_load():
     exp.start_pour()
     assert exp.world.dt_s == pytest.approx(0.5 * limit)
     assert np.isfinite(exp.measure(0).kinetic_energy_j)
+
+
+def _pour_then_wait(s, wait_s=0.2):
+    exp = Experiment(s, threads=1)
+    exp.start_pour()
+    events = []
+    while exp.mode == POURING:
+        events += exp.advance(5000).events
+    at_settle = exp.measure(0)
+    exp.world.step(int(round(wait_s / exp.world.dt_s)))
+    return events[-1], at_settle, exp.measure(0)
+
+
+def test_settle_waits_until_the_grains_have_landed_and_stayed_quiet():
+    # The kinetic-energy criterion alone ends the tiny pour at ~0.094 s, while some grains still move at ~0.1 m/s
+    # and the bed still compacts afterwards. With max_speed_mps and hold_time_s (the defaults: 0.05 m/s, 0.05 s)
+    # it ends later, at rest, and the bed no longer changes.
+    settle = TINY["fill"]["settle"]
+    old = scenario(fill={**TINY["fill"], "settle": {**settle, "max_speed_mps": 100.0, "hold_time_s": 0.0}})
+    old_end, old_state, old_later = _pour_then_wait(old)
+    new_end, new_state, new_later = _pour_then_wait(scenario())
+    assert old_end.settled and new_end.settled, (old_end.message, new_end.message)
+    assert old_state.max_speed_mps >= 0.05  # ended while grains were still moving fast
+    assert abs(old_later.bed_height_m - old_state.bed_height_m) > 5e-6
+    assert new_state.time_s >= old_state.time_s + 0.05
+    assert new_state.max_speed_mps < 0.05 and "since" in new_end.message
+    assert abs(new_later.bed_height_m - new_state.bed_height_m) < 1e-6
+    assert abs(new_later.bulk_packing_fraction - new_state.bulk_packing_fraction) < 1e-4
+    assert new_later.max_speed_mps < 0.05

@@ -13,7 +13,9 @@ No ROS here (the node wraps it; tests and scripts use it directly):
 Stepping rules (why the physics does not depend on when anything is called, only on what was commanded):
 - advance() steps only while pouring or while a plate program has an installed horizon ahead; idle it returns at once.
 - Pour: the settle test runs every settle_check_steps steps counted from the start of the pour, so the pour ends
-  at the same step whatever the batch sizes.
+  at the same step whatever the batch sizes. Settled = after settle.min_time_s, mean kinetic energy per grain below
+  its threshold and the fastest grain below settle.max_speed_mps at every check for settle.hold_time_s (so a
+  momentary lull on impact, or a few grains still falling onto a quiet bed, does not end the pour).
 - Program: see plate_commands (install at deterministic times, never past the horizon, readings at the first step
   at or after the commanded time).
 - until_s only splits batches (publishing times); it never changes the steps taken.
@@ -105,6 +107,9 @@ class _Pour:
     min_time_s: float
     max_time_s: float
     count: int
+    max_speed_mps: float = math.inf
+    hold_time_s: float = 0.0
+    quiet_since_s: Optional[float] = None  # sim time of the first check of the current run of quiet checks
 
 
 class Experiment:
@@ -169,7 +174,7 @@ class Experiment:
         ke = settle_ke_per_grain_j if settle_ke_per_grain_j > 0 else settle.kinetic_energy_per_grain_j
         self._pour = _Pour(start_time_s=self.time_s, start_step=int(self.world.step_count),
                            settle_ke_per_grain_j=ke, min_time_s=settle.min_time_s, max_time_s=settle.max_time_s,
-                           count=plan.count)
+                           count=plan.count, max_speed_mps=settle.max_speed_mps, hold_time_s=settle.hold_time_s)
         self._cache_totals()
         self.mode = POURING
         return plan.count
@@ -215,9 +220,16 @@ class Experiment:
             return
         elapsed = self.time_s - p.start_time_s
         ke = float(self.world.kinetic_energy_j()) / max(1, p.count)
-        if elapsed >= p.min_time_s and ke < p.settle_ke_per_grain_j:
+        speed = float(self.world.max_speed_mps())
+        quiet = elapsed >= p.min_time_s and ke < p.settle_ke_per_grain_j and speed < p.max_speed_mps
+        if not quiet:
+            p.quiet_since_s = None
+        elif p.quiet_since_s is None:
+            p.quiet_since_s = elapsed
+        if quiet and elapsed - p.quiet_since_s >= p.hold_time_s:
             message = (f"settled after {elapsed:.4g} s of sim time: kinetic energy per grain {ke:.3g} J < "
-                       f"{p.settle_ke_per_grain_j:.3g} J")
+                       f"{p.settle_ke_per_grain_j:.3g} J and max speed {speed:.3g} m/s < {p.max_speed_mps:.3g} m/s "
+                       f"since {p.quiet_since_s:.4g} s")
             self._finish_pour(True, message, result)
         elif elapsed >= p.max_time_s:
             message = (f"not settled after {elapsed:.4g} s (settle.max_time_s): kinetic energy per grain {ke:.3g} J, "
