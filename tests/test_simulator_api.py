@@ -4,6 +4,8 @@ feedback, cancels, changes states and resets; bad requests get upstream's result
 stepping is refused while a pour or a tap program has the stepping (the plate-command protocol stays intact)."""
 import json
 import pathlib
+import subprocess
+import sys
 import threading
 import time
 
@@ -143,18 +145,24 @@ def test_stepping_and_resetting_are_refused_while_a_pour_or_a_tap_program_runs(l
 
 
 def test_quitting_shuts_the_sim_node_down_cleanly(tmp_path):
-    nodes = NodeSet(["sim"], log_dir=tmp_path).start()
-    client = ExperimentClient(check=nodes.check)
+    # a sim of its own, in its own namespace (the module's sim serves the root names)
+    log = open(tmp_path / "sim.log", "w")  # noqa: SIM115 (closed below)
+    proc = subprocess.Popen([sys.executable, "-m", "vtap_bringup.cli", "node", "sim", "--ros-args", "-r",
+                             "__ns:=/quit_test"], stdout=log, stderr=subprocess.STDOUT)
+    client = ExperimentClient()
     try:
-        state = call(client, GetSimulationState, "get_simulation_state", GetSimulationState.Request())
+        state = call(client, GetSimulationState, "quit_test/get_simulation_state", GetSimulationState.Request())
         assert state.state.state == S.STATE_NO_WORLD
-        refused = call(client, SetSimulationState, "set_simulation_state",
+        refused = call(client, SetSimulationState, "quit_test/set_simulation_state",
                        SetSimulationState.Request(state=S(state=S.STATE_PLAYING))).result
         assert refused.result == R.INCORRECT_TRANSITION and "no scenario" in refused.error_message
-        quit_ = call(client, SetSimulationState, "set_simulation_state",
+        quit_ = call(client, SetSimulationState, "quit_test/set_simulation_state",
                      SetSimulationState.Request(state=S(state=S.STATE_QUITTING))).result
         assert quit_.result == OK
-        assert nodes.nodes[0].proc.wait(timeout=30) == 0
+        assert proc.wait(timeout=30) == 0
     finally:
         client.close()
-        nodes.stop()
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+        log.close()

@@ -349,6 +349,7 @@ class SimulationNode(Node):
 
     def _on_resume(self, _request: Trigger.Request, response: Trigger.Response):
         self._paused = False
+        self._waiting_since = None  # the program timeout counts wall time while playing only
         self._wake.set()
         response.success, response.message = True, "resumed"
         return response

@@ -146,6 +146,7 @@ class SimulatorApi:
                 return response
             if target == SimulationState.STATE_PLAYING:
                 node._paused = False
+                node._waiting_since = None  # the program timeout counts wall time while playing only
                 self._stopped = False
                 node._wake.set()
             elif target == SimulationState.STATE_PAUSED:
