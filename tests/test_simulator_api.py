@@ -93,6 +93,7 @@ def test_a_peer_pauses_steps_simulates_cancels_stops_and_resets(lab, run_peer):
     assert r["reset_time_only"]["code"] == UNSUPPORTED and "scope = 1" in r["reset_time_only"]["message"]
     # stopped = paused + reset (t = 0, container empty); stopped -> paused -> playing
     assert r["stop"]["code"] == OK and r["state_stopped"] == S.STATE_STOPPED and r["clock_after_stop_ns"] == 0
+    assert r["step_empty"]["code"] == INCORRECT_STATE and "empty" in r["step_empty"]["message"]
     assert r["stopped_to_paused"]["code"] == OK and r["state_after"] == S.STATE_PAUSED
     assert r["play"]["code"] == OK and r["state_playing"] == S.STATE_PLAYING
     assert r["reset_all"]["code"] == OK and r["state_end"] == S.STATE_PLAYING

@@ -128,6 +128,7 @@ def main() -> int:
         out["stop"] = p.set_state(S.STATE_STOPPED)
         out["state_stopped"] = p.state()
         out["clock_after_stop_ns"] = p.fresh_clock_ns()
+        out["step_empty"] = p.result("step_simulation", StepSimulation.Request(steps=5))
         out["stopped_to_paused"] = p.set_state(S.STATE_PAUSED)
         out["state_after"] = p.state()
         out["play"] = p.set_state(S.STATE_PLAYING)

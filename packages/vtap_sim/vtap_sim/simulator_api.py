@@ -28,7 +28,7 @@ from simulation_interfaces.msg import Result, SimulationState, SimulatorFeatures
 from simulation_interfaces.srv import (GetSimulationState, GetSimulatorFeatures, ResetSimulation,
                                        SetSimulationState, StepSimulation)
 
-from vtap_sim.experiment import POURING
+from vtap_sim.experiment import EMPTY, POURING
 
 if TYPE_CHECKING:
     from vtap_sim.simulation_node import SimulationNode
@@ -195,6 +195,9 @@ class SimulatorApi:
         busy = self._busy()
         if busy:
             return _result(Result.RESULT_INCORRECT_STATE, f"cannot step: {busy}")
+        if self._node._experiment.mode == EMPTY:
+            return _result(Result.RESULT_INCORRECT_STATE, "cannot step: the container is empty (the engine steps "
+                           "grains; pour first with vtap/pour)")
         if not self._node._paused:
             return _result(Result.RESULT_OPERATION_FAILED, "cannot step: the simulation is playing (set "
                            "STATE_PAUSED first)")
@@ -216,7 +219,12 @@ class SimulatorApi:
                                          f"{refusal.error_message}")
                 exp = node._experiment
                 n = min(steps - done, int(node.get_parameter("batch_steps").value))
-                exp.world.step(n)
+                try:
+                    exp.world.step(n)
+                except (ValueError, RuntimeError) as exc:  # a blow-up: reported like the physics thread does
+                    node._on_fault(exc)
+                    return done, _result(Result.RESULT_OPERATION_FAILED, f"the engine failed after {done} of "
+                                         f"{steps} steps: {type(exc).__name__}: {exc}")
                 done += n
                 self._stopped = False
                 node._publish_due(exp)
