@@ -8,6 +8,7 @@ import xml.etree.ElementTree as ET
 import pytest
 
 REPO = pathlib.Path(__file__).resolve().parent.parent
+UPSTREAM_PACKAGES = {"simulation_interfaces"}
 PACKAGE_XMLS = sorted(REPO.glob("packages/*/package.xml")) + sorted(REPO.glob("msgs_config/*/package.xml"))
 
 
@@ -25,7 +26,10 @@ def test_package_xml_is_format_3_and_names_its_folder(package_xml):
     assert root.tag == "package" and root.get("format") == "3"
     name = root.findtext("name")
     assert name == package_xml.parent.name
-    assert re.fullmatch(r"vtap_[a-z0-9_]+", name), "REP 144: lowercase, underscores, the project prefix"
+    if name in UPSTREAM_PACKAGES:  # a standard package built from its published definitions: upstream's name
+        assert root.findtext("url[@type='repository']"), f"{package_xml}: name the upstream repository"
+    else:
+        assert re.fullmatch(r"vtap_[a-z0-9_]+", name), "REP 144: lowercase, underscores, the project prefix"
     for tag in ("version", "description", "maintainer", "license"):
         assert (root.findtext(tag) or "").strip(), f"{package_xml}: <{tag}> is empty"
     build_type = root.find("export/build_type")
