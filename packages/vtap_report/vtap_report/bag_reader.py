@@ -1,0 +1,151 @@
+"""Read a rosbag2 bag with MCAP storage (a directory with metadata.yaml and .mcap files) or a single .mcap file.
+
+    bag = Bag("runs/tiny-.../bag")             # or Bag("file.mcap")
+    bag.topics()                               # {"/vtap/particles": "sensor_msgs/msg/PointCloud2", ...}
+    for m in bag.messages(["/clock"]):         # decoded with the bag's own ros2msg schemas, log-time order
+        m.topic, m.log_time_ns, m.message.clock.sec
+    bag.metadata()                             # MCAP metadata records {name: {key: value}}
+    bag.attachments()                          # MCAP attachments {name: bytes}
+
+No rclpy: the `mcap` reader and the `mcap_ros2` CDR decoder only, so a bag from a real ROS 2 install (or from any
+other rosbag2 writer) reads the same as ours. A file cut short (a recorder killed mid-run) is read up to its last
+complete record; `truncated` then names the file.
+"""
+from __future__ import annotations
+
+import heapq
+import pathlib
+from dataclasses import dataclass
+from typing import Any, Dict, Iterable, Iterator, List, Optional, Union
+
+import yaml
+
+
+class BagError(ValueError):
+    """The bag cannot be read; the message names the file and what is wrong."""
+
+
+@dataclass(frozen=True)
+class BagMessage:
+    topic: str
+    type_name: str          # e.g. "sensor_msgs/msg/PointCloud2" (the schema name)
+    log_time_ns: int        # receive time at the recorder
+    publish_time_ns: int
+    message: Any            # the decoded message (attributes named as in the .msg)
+
+
+def _mcap_files(path: pathlib.Path) -> List[pathlib.Path]:
+    if path.is_file():
+        if path.suffix != ".mcap":
+            raise BagError(f"{path}: not an .mcap file nor a bag directory")
+        return [path]
+    if not path.is_dir():
+        raise BagError(f"{path}: no such bag (a rosbag2 directory or an .mcap file)")
+    meta = path / "metadata.yaml"
+    if meta.is_file():
+        try:
+            info = (yaml.safe_load(meta.read_text(encoding="utf-8")) or {}).get("rosbag2_bagfile_information", {})
+        except yaml.YAMLError as exc:
+            raise BagError(f"{meta}: not valid YAML ({exc})") from exc
+        storage = info.get("storage_identifier", "mcap")
+        if storage != "mcap":
+            raise BagError(f"{meta}: storage_identifier is {storage!r}; only 'mcap' bags are read")
+        listed = [path / p for p in info.get("relative_file_paths", [])]
+        existing = [p for p in listed if p.is_file()]
+        if existing:
+            return existing
+    files = sorted(path.glob("*.mcap"))
+    if not files:
+        raise BagError(f"{path}: no .mcap file in the bag directory")
+    return files
+
+
+class Bag:
+    """A rosbag2 MCAP bag; every read opens its files afresh (iterators are independent)."""
+
+    def __init__(self, path: Union[str, pathlib.Path]) -> None:
+        self.path = pathlib.Path(path)
+        self.files = _mcap_files(self.path)
+        self.truncated: List[pathlib.Path] = []
+
+    def _reader(self, stream):
+        from mcap.reader import make_reader
+        from mcap_ros2.decoder import DecoderFactory
+
+        return make_reader(stream, decoder_factories=[DecoderFactory()])
+
+    def topics(self) -> Dict[str, str]:
+        """Topic -> type name over all files (from the channels and their schemas)."""
+        out: Dict[str, str] = {}
+        for f in self.files:
+            with open(f, "rb") as stream:
+                summary = self._safe_summary(stream, f)
+                if summary is not None:
+                    for ch in summary.channels.values():
+                        schema = summary.schemas.get(ch.schema_id)
+                        out[ch.topic] = schema.name if schema else ""
+                    continue
+            for m in self._iter_file(f, None, decode=False):
+                out.setdefault(m.topic, m.type_name)
+        return out
+
+    def _safe_summary(self, stream, f: pathlib.Path):
+        try:
+            return self._reader(stream).get_summary()
+        except Exception:  # no summary section (file cut short): scanned instead
+            return None
+
+    def messages(self, topics: Optional[Iterable[str]] = None) -> Iterator[BagMessage]:
+        """Decoded messages of the given topics (all if None), all files merged in log-time order."""
+        wanted = None if topics is None else set(topics)
+        streams = [self._iter_file(f, wanted) for f in self.files]
+        if len(streams) == 1:
+            yield from streams[0]
+        else:
+            yield from heapq.merge(*streams, key=lambda m: m.log_time_ns)
+
+    def _iter_file(self, f: pathlib.Path, wanted: Optional[set], decode: bool = True) -> Iterator[BagMessage]:
+        from mcap.exceptions import McapError
+
+        with open(f, "rb") as stream:
+            reader = self._reader(stream)
+            try:
+                if decode:
+                    it = reader.iter_decoded_messages(topics=None if wanted is None else sorted(wanted),
+                                                      log_time_order=True)
+                    for schema, channel, message, decoded in it:
+                        yield BagMessage(channel.topic, schema.name if schema else "", message.log_time,
+                                         message.publish_time, decoded)
+                else:
+                    for schema, channel, message in reader.iter_messages(log_time_order=True):
+                        yield BagMessage(channel.topic, schema.name if schema else "", message.log_time,
+                                         message.publish_time, None)
+            except (McapError, EOFError, ValueError, KeyError) as exc:
+                # A record cut short at the end of the file (the writer died): what came before is kept.
+                if isinstance(exc, KeyError) or "decod" in str(exc).lower():
+                    raise BagError(f"{f}: cannot decode a message ({exc})") from exc
+                self.truncated.append(f)
+
+    def metadata(self) -> Dict[str, Dict[str, str]]:
+        """MCAP metadata records by name (the 'rosbag2' record, the recorder's 'vtap.*' records, ...)."""
+        out: Dict[str, Dict[str, str]] = {}
+        for f in self.files:
+            with open(f, "rb") as stream:
+                try:
+                    for rec in self._reader(stream).iter_metadata():
+                        out.setdefault(rec.name, {}).update(dict(rec.metadata))
+                except Exception:  # a cut-short file: the records may be lost, the messages are not
+                    continue
+        return out
+
+    def attachments(self) -> Dict[str, bytes]:
+        """MCAP attachments by name."""
+        out: Dict[str, bytes] = {}
+        for f in self.files:
+            with open(f, "rb") as stream:
+                try:
+                    for att in self._reader(stream).iter_attachments():
+                        out[att.name] = bytes(att.data)
+                except Exception:
+                    continue
+        return out
