@@ -80,8 +80,9 @@ def write_bag(path: pathlib.Path, two_species: bool = True) -> pathlib.Path:
             put(c_metrics, metrics, t_read)
             if tap == TAPS:
                 break
-            for k in range(FRAMES_PER_TAP):
-                t = t_read + (k + 1) * TAP_PERIOD_S / (FRAMES_PER_TAP + 1)
+            # Frame 0 at the reading (container at rest on the anvil), then frames during the next tap's lift.
+            for k in range(-1 if tap == 0 else 0, FRAMES_PER_TAP):
+                t = t_read + (k + 1) * TAP_PERIOD_S / (FRAMES_PER_TAP + 1) + (1e-4 if k < 0 else 0.0)
                 z_c = 0.001 * math.sin(math.pi * (k + 1) / (FRAMES_PER_TAP + 1))
                 pose = T["geometry_msgs/msg/PoseStamped"](
                     header=Header(stamp=stamp(t), frame_id="world"),

@@ -1,0 +1,314 @@
+"""Everything a report shows about one experiment, from a run directory or from a bag.
+
+    data = load_run(path)      # a run dir (report.json from `vtap run`), a bag directory or an .mcap file
+
+A run directory is read from its report.json (format "vtap-report", version 1; the optional "profiles", "grains"
+and "provenance" blocks are written by `vtap run` through vtap_report.run_capture); a bag inside the run directory
+(any sub-directory with metadata.yaml or .mcap files) fills in what report.json lacks.
+
+From a bag, the tap curve is the READING of each tap: the simulation publishes a PackingMetrics with tap_index = k
+when it measures the bed at the end of tap k (vtap_sim README, rule 4), and the periodic messages after it carry
+the same k, so the reading is the first message of each k >= 1. For k = 0 (the untapped bed) it is the last tap-0
+message before the container first moves. The grains "before" are the last particle frame before the container
+first moves, "after" the last frame of the bag; heights are taken above the container base.
+"""
+from __future__ import annotations
+
+import datetime as dt
+import json
+import math
+import pathlib
+from dataclasses import dataclass, field
+from typing import Any, Dict, List, Optional
+
+import numpy as np
+import yaml
+
+REPORT_FORMAT = "vtap-report"
+REPORT_VERSIONS = (1,)
+
+TAP_REPORT_FIELDS = ("method", "drop_height_m", "set_speed_taps_per_min", "total_taps", "sample_mass_kg",
+                     "initial_volume_m3", "final_volume_m3", "bulk_density_kgpm3", "tapped_density_kgpm3",
+                     "hausner_ratio", "compressibility_index_percent", "flowability_class", "reading_taps",
+                     "reading_volumes_m3", "bulk_packing_fraction", "tapped_packing_fraction")
+
+
+class RunDataError(ValueError):
+    """The input cannot be reported on; the message names the file and the field."""
+
+
+@dataclass
+class Profile:
+    tap_index: int
+    edges_m: np.ndarray           # layer edges above the container base [m], one more than phi
+    packing_fraction: np.ndarray  # per layer [1]
+
+    def to_dict(self) -> dict:
+        return {"tap_index": self.tap_index, "layer_edges_m": self.edges_m.tolist(),
+                "layer_packing_fraction": self.packing_fraction.tolist()}
+
+
+@dataclass
+class Grains:
+    z_m: np.ndarray          # centre height above the container base [m]
+    radius_m: np.ndarray
+    species: np.ndarray
+
+    def to_dict(self) -> dict:
+        return {"z_m": self.z_m.tolist(), "radius_m": self.radius_m.tolist(), "species": self.species.tolist()}
+
+
+@dataclass
+class RunData:
+    source: str
+    kind: str                                   # "run dir" or "bag"
+    scenario: Optional[Dict[str, Any]]
+    taps: np.ndarray                            # tap counts of the curve [1]
+    density_kgpm3: np.ndarray                   # apparent density after each tap [kg/m^3]
+    packing_fraction: np.ndarray                # bulk solid fraction after each tap [1]
+    bed_height_m: np.ndarray
+    profiles: List[Profile] = field(default_factory=list)
+    grains_before: Optional[Grains] = None
+    grains_after: Optional[Grains] = None
+    tap_report: Dict[str, Any] = field(default_factory=dict)
+    tap_report_computed: bool = False           # True: computed here from the curve (no TapReport recorded)
+    provenance: Dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def name(self) -> str:
+        return str((self.scenario or {}).get("name") or pathlib.Path(self.source).name)
+
+
+# ---- helpers ---------------------------------------------------------------------------------------------------
+def _get(d: Dict[str, Any], key: str, where: str):
+    if not isinstance(d, dict) or key not in d:
+        raise RunDataError(f"{where}: missing field '{key}'")
+    return d[key]
+
+
+def _array(values, where: str, dtype=np.float64) -> np.ndarray:
+    try:
+        return np.asarray(values, dtype=dtype)
+    except (TypeError, ValueError) as exc:
+        raise RunDataError(f"{where}: not a list of numbers ({exc})") from exc
+
+
+def _profile(d: Dict[str, Any], where: str) -> Profile:
+    edges = _array(_get(d, "layer_edges_m", where), f"{where}.layer_edges_m")
+    phi = _array(_get(d, "layer_packing_fraction", where), f"{where}.layer_packing_fraction")
+    if phi.size and edges.size != phi.size + 1:
+        raise RunDataError(f"{where}.layer_edges_m: {edges.size} edges for {phi.size} layers (expected one more)")
+    return Profile(int(d.get("tap_index", 0)), edges, phi)
+
+
+def _grains(d: Dict[str, Any], where: str) -> Grains:
+    z = _array(_get(d, "z_m", where), f"{where}.z_m")
+    r = _array(_get(d, "radius_m", where), f"{where}.radius_m")
+    s = _array(d.get("species", [0] * z.size), f"{where}.species", np.int64)
+    if not (z.size == r.size == s.size):
+        raise RunDataError(f"{where}: z_m, radius_m and species differ in length ({z.size}, {r.size}, {s.size})")
+    return Grains(z, r, s)
+
+
+def computed_tap_report(scenario: Optional[dict], taps, density, packing, mass_kg: float) -> Dict[str, Any]:
+    """The TapReport numbers from the tap curve (V = m / rho), when no TapReport was recorded."""
+    from vtap_tapper.tap_report import report_numbers
+
+    if len(taps) < 2 or not mass_kg > 0:
+        return {}
+    v = [mass_kg / r if r > 0 else math.nan for r in density]
+    nums = report_numbers(mass_kg, v[0], v[-1])
+    tap = (scenario or {}).get("tap", {}) or {}
+    schedule = [int(t) for t in tap.get("schedule", []) if int(t) in set(int(x) for x in taps)]
+    by_tap = dict(zip((int(t) for t in taps), v, strict=True))
+    freq = tap.get("frequency_hz")
+    return {"method": str(tap.get("profile", "")), "drop_height_m": float(tap.get("amplitude_m", math.nan)),
+            "set_speed_taps_per_min": float(freq) * 60 if freq else math.nan, "total_taps": int(taps[-1]),
+            "sample_mass_kg": mass_kg, **nums.__dict__, "reading_taps": schedule,
+            "reading_volumes_m3": [by_tap[t] for t in schedule], "bulk_packing_fraction": float(packing[0]),
+            "tapped_packing_fraction": float(packing[-1])}
+
+
+def _find_bag(run_dir: pathlib.Path) -> Optional[pathlib.Path]:
+    for p in sorted(run_dir.rglob("metadata.yaml")):
+        if any(p.parent.glob("*.mcap")):
+            return p.parent
+    found = sorted(run_dir.rglob("*.mcap"))
+    return found[0] if found else None
+
+
+# ---- run directory ---------------------------------------------------------------------------------------------
+def load_run_dir(run_dir: pathlib.Path) -> RunData:
+    path = run_dir / "report.json"
+    try:
+        d = json.loads(path.read_text(encoding="utf-8"))
+    except json.JSONDecodeError as exc:
+        raise RunDataError(f"{path}: not valid JSON ({exc})") from exc
+    if d.get("format") != REPORT_FORMAT:
+        raise RunDataError(f"{path}: field 'format' is {d.get('format')!r}; expected {REPORT_FORMAT!r}")
+    if d.get("version") not in REPORT_VERSIONS:
+        raise RunDataError(f"{path}: field 'version' is {d.get('version')!r}; this reader knows {REPORT_VERSIONS}")
+    taps_d = _get(d, "taps", str(path))
+    where = f"{path}: taps"
+    taps = _array(_get(taps_d, "tap_index", where), f"{where}.tap_index", np.int64)
+    rho = _array(_get(taps_d, "apparent_density_kgpm3", where), f"{where}.apparent_density_kgpm3")
+    phi = _array(_get(taps_d, "packing_fraction", where), f"{where}.packing_fraction")
+    h = _array(taps_d.get("bed_height_m", [math.nan] * taps.size), f"{where}.bed_height_m")
+    if not (taps.size == rho.size == phi.size == h.size):
+        raise RunDataError(f"{where}: tap_index, apparent_density_kgpm3, packing_fraction and bed_height_m differ in "
+                           f"length ({taps.size}, {rho.size}, {phi.size}, {h.size})")
+    scenario = None
+    if d.get("scenario_yaml"):
+        try:
+            scenario = yaml.safe_load(d["scenario_yaml"])
+        except yaml.YAMLError as exc:
+            raise RunDataError(f"{path}: field 'scenario_yaml' is not YAML ({exc})") from exc
+    data = RunData(source=str(run_dir), kind="run dir", scenario=scenario, taps=taps, density_kgpm3=rho,
+                   packing_fraction=phi, bed_height_m=h)
+    data.profiles = [_profile(p, f"{path}: profiles[{i}]") for i, p in enumerate(d.get("profiles", []))]
+    grains = d.get("grains", {}) or {}
+    if grains.get("before"):
+        data.grains_before = _grains(grains["before"], f"{path}: grains.before")
+    if grains.get("after"):
+        data.grains_after = _grains(grains["after"], f"{path}: grains.after")
+    data.tap_report = dict(_get(d, "report", str(path)))
+    data.provenance = dict(d.get("provenance", {}) or {})
+    data.provenance.setdefault("date_utc", dt.datetime.fromtimestamp(path.stat().st_mtime, dt.timezone.utc)
+                               .strftime("%Y-%m-%d %H:%M:%S UTC") + " (report.json written)")
+    data.provenance["wall_time_s"] = d.get("wall_time_s")
+    bag = _find_bag(run_dir)
+    if bag is not None and (not data.profiles or data.grains_before is None):
+        from_bag = load_bag(bag)
+        data.profiles = data.profiles or from_bag.profiles
+        data.grains_before = data.grains_before or from_bag.grains_before
+        data.grains_after = data.grains_after or from_bag.grains_after
+        data.provenance.setdefault("bag", str(bag))
+    if not data.profiles and isinstance(d.get("pour"), dict) and d["pour"].get("layer_packing_fraction"):
+        data.profiles = [_profile(d["pour"], f"{path}: pour")]
+    return data
+
+
+# ---- bag -------------------------------------------------------------------------------------------------------
+def _stamp(header) -> float:
+    return float(header.stamp.sec) + float(header.stamp.nanosec) * 1e-9
+
+
+def _tap_report_from_bag(metadata: Dict[str, Dict[str, str]], attachments: Dict[str, bytes]) -> Dict[str, Any]:
+    texts = [v for name, rec in metadata.items() if "tap_report" in name.lower() or "tapreport" in name.lower()
+             for v in rec.values()]
+    for name, rec in metadata.items():
+        if ("tap_report" in name.lower() or "tapreport" in name.lower()) and "hausner_ratio" in rec:
+            texts.insert(0, json.dumps(rec))
+    texts += [a.decode("utf-8", "replace") for n, a in attachments.items() if "report" in n.lower()]
+    for text in texts:
+        try:
+            d = yaml.safe_load(text)
+        except yaml.YAMLError:
+            continue
+        if isinstance(d, dict) and isinstance(d.get("report"), dict):
+            d = d["report"]
+        if isinstance(d, dict) and "hausner_ratio" in d:
+            out = {}
+            for k in TAP_REPORT_FIELDS:
+                if k in d:
+                    v = d[k]
+                    if isinstance(v, str) and k not in ("method", "flowability_class"):
+                        v = yaml.safe_load(v)
+                    out[k] = v
+            return out
+    return {}
+
+
+def load_bag(bag_path: pathlib.Path) -> RunData:
+    from vtap_report.bag_reader import Bag
+    from vtap_report.pointcloud import decode_point_cloud
+    from vtap_report.rerun_export import T_CLOUD, T_METRICS, T_POSE
+    from vtap_report.scenario_info import find_scenario
+
+    bag = Bag(bag_path)
+    topics = bag.topics()
+    metrics_topics = [t for t, ty in topics.items() if ty == T_METRICS]
+    if not metrics_topics:
+        raise RunDataError(f"{bag.path}: no {T_METRICS} topic, so no tap curve (topics: "
+                           f"{', '.join(sorted(topics)) or 'none'})")
+    clouds = [t for t, ty in topics.items() if ty == T_CLOUD]
+    poses = [t for t, ty in topics.items() if ty == T_POSE and "container" in t]
+    readings: Dict[int, Any] = {}
+    last_tap0 = None
+    moved = False
+    container_z = 0.0
+    before = after = None
+    mass = math.nan
+    for m in bag.messages(set(metrics_topics) | set(clouds) | set(poses)):
+        msg = m.message
+        if m.type_name == T_POSE:
+            container_z = float(msg.pose.position.z)
+            moved = moved or abs(container_z) > 1e-9
+        elif m.type_name == T_METRICS:
+            k = int(msg.tap_index)
+            mass = float(msg.total_mass_kg)
+            if k == 0 and not moved:
+                last_tap0 = msg
+            elif k >= 1:
+                moved = True
+                readings.setdefault(k, msg)
+        else:
+            g = decode_point_cloud(msg)
+            grains = Grains(g["z"].astype(np.float64) - container_z, g["radius"].astype(np.float64),
+                            g.get("species", np.zeros(g["z"].size, dtype=np.uint32)).astype(np.int64))
+            if not moved:
+                before = grains
+            after = grains
+    if last_tap0 is not None:
+        readings[0] = last_tap0
+    if not readings:
+        raise RunDataError(f"{bag.path}: {', '.join(metrics_topics)} has no message")
+    order = sorted(readings)
+    msgs = [readings[k] for k in order]
+    scenario = find_scenario(bag.metadata(), bag.attachments())
+    data = RunData(source=str(bag.path), kind="bag", scenario=scenario, taps=np.asarray(order, dtype=np.int64),
+                   density_kgpm3=np.array([x.apparent_density_kgpm3 for x in msgs], dtype=np.float64),
+                   packing_fraction=np.array([x.bulk_packing_fraction for x in msgs], dtype=np.float64),
+                   bed_height_m=np.array([x.bed_height_m for x in msgs], dtype=np.float64))
+    for k, x in zip(order, msgs, strict=True):
+        if len(x.layer_packing_fraction):
+            data.profiles.append(_profile({"tap_index": k, "layer_edges_m": list(x.layer_edges_m),
+                                           "layer_packing_fraction": list(x.layer_packing_fraction)},
+                                          f"{bag.path}: PackingMetrics (tap {k})"))
+    data.grains_before, data.grains_after = before, after
+    metadata, attachments = bag.metadata(), bag.attachments()
+    data.tap_report = _tap_report_from_bag(metadata, attachments)
+    if not data.tap_report:
+        data.tap_report = computed_tap_report(scenario, data.taps, data.density_kgpm3, data.packing_fraction, mass)
+        data.tap_report_computed = True
+    prov: Dict[str, Any] = {"bag": str(bag.path)}
+    for name, rec in metadata.items():
+        for key, value in rec.items():
+            if "engine" in key.lower() or "engine" in name.lower():
+                prov.setdefault("engine_version", value)
+    info = (bag.path / "metadata.yaml") if bag.path.is_dir() else None
+    if info is not None and info.is_file():
+        try:
+            start = yaml.safe_load(info.read_text())["rosbag2_bagfile_information"]["starting_time"]
+            ns = int(start["nanoseconds_since_epoch"])
+            prov["date_utc"] = dt.datetime.fromtimestamp(ns / 1e9, dt.timezone.utc).strftime(
+                "%Y-%m-%d %H:%M:%S UTC") + " (bag start)"
+        except (KeyError, TypeError, ValueError, yaml.YAMLError):
+            pass
+    prov.setdefault("date_utc", dt.datetime.fromtimestamp(bag.files[0].stat().st_mtime, dt.timezone.utc)
+                    .strftime("%Y-%m-%d %H:%M:%S UTC") + " (bag file written)")
+    if bag.truncated:
+        prov["note"] = "read up to the last complete record of " + ", ".join(map(str, bag.truncated))
+    data.provenance = prov
+    return data
+
+
+def load_run(path) -> RunData:
+    p = pathlib.Path(path)
+    if p.is_dir() and (p / "report.json").is_file():
+        return load_run_dir(p)
+    if (p.is_dir() and (any(p.glob("*.mcap")) or (p / "metadata.yaml").is_file())) or p.suffix == ".mcap":
+        return load_bag(p)
+    if not p.exists():
+        raise RunDataError(f"{p}: no such run directory or bag")
+    raise RunDataError(f"{p}: neither a run directory (report.json) nor a bag (metadata.yaml / .mcap)")
