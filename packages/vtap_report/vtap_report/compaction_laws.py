@@ -70,6 +70,9 @@ class FitResult:
         if not self.ok:
             return [f"{law.title}: no fit ({self.message})"]
         lines = [f"{law.title}: {law.formula}  (rmse {self.rmse:.4g} {unit})"]
+        loose = [p for p in law.parameters if not self.errors[p] < abs(self.values[p])]
+        if loose:
+            lines.append(f"  poorly constrained ({', '.join(loose)}: error >= value); more taps pin it down")
         for p, u in zip(law.parameters, law.units, strict=True):
             u = unit if u == "rho" else u
             lines.append(f"  {p:10s} = {self.values[p]:.6g} +/- {self.errors[p]:.2g} {u}")

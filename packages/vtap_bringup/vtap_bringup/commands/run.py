@@ -88,12 +88,26 @@ def summary_text(d: Dict[str, Any]) -> str:
     return "\n".join(lines) + "\n"
 
 
+def _write_report(out: pathlib.Path) -> int:
+    """`vtap report` on the finished run: plots + report.md/html in <out>/report (vtap_report)."""
+    from vtap_report.report_builder import write_report
+
+    try:
+        files = write_report(out)
+    except (ValueError, OSError) as exc:
+        print(f"vtap run: the report failed: {exc}", file=sys.stderr)
+        return 1
+    print(f"plots and summary: {files.out_dir / 'report.html'} ({len(files.files)} files)", flush=True)
+    return 0
+
+
 def run(args: argparse.Namespace) -> int:
     import vtap_scenario
     from tqdm import tqdm
 
     from vtap_bringup.experiment_client import ClientError, ExperimentClient
     from vtap_bringup.supervisor import NodeExited, NodeSet
+    from vtap_report.run_capture import RunCapture
 
     try:
         scenario = vtap_scenario.load_file(args.scenario)
@@ -107,6 +121,7 @@ def run(args: argparse.Namespace) -> int:
     client = None
     try:
         client = ExperimentClient()
+        capture = RunCapture(client.node)  # the report's extras: layer profiles, grains before/after, provenance
         if not client.nodes_present(timeout_s=2.0):
             if args.no_start:
                 print("vtap run: no node set is running (start one with `vtap up`)", file=sys.stderr)
@@ -140,12 +155,13 @@ def run(args: argparse.Namespace) -> int:
             print(f"vtap run: tap program failed: {tapped.message}", file=sys.stderr)
             return 1
         report = report_dict(scenario, loaded, poured, tapped, time.monotonic() - started)
+        report.update(capture.to_dict())
         out.mkdir(parents=True, exist_ok=True)
         (out / "report.json").write_text(json.dumps(report, indent=2) + "\n", encoding="utf-8")
         text = summary_text(report)
         (out / "summary.txt").write_text(text, encoding="utf-8")
         print(text + f"report: {out / 'report.json'}, {out / 'summary.txt'}", flush=True)
-        return 0
+        return _write_report(out)
     except NodeExited as exc:
         print(f"vtap run: {exc}", file=sys.stderr)
         return 1
