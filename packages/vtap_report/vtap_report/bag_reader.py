@@ -75,25 +75,23 @@ class Bag:
         return make_reader(stream, decoder_factories=[DecoderFactory()])
 
     def topics(self) -> Dict[str, str]:
-        """Topic -> type name over all files (from the channels and their schemas)."""
+        """Topic -> type name over all files (from the summary; a file without one is scanned)."""
         out: Dict[str, str] = {}
         for f in self.files:
+            summary = None
             with open(f, "rb") as stream:
-                summary = self._safe_summary(stream, f)
+                try:
+                    summary = self._reader(stream).get_summary()
+                except Exception:  # no summary section (file cut short): scanned below
+                    summary = None
                 if summary is not None:
                     for ch in summary.channels.values():
                         schema = summary.schemas.get(ch.schema_id)
                         out[ch.topic] = schema.name if schema else ""
                     continue
-            for m in self._iter_file(f, None, decode=False):
+            for m in self._scan_file(f, None, decode=False):
                 out.setdefault(m.topic, m.type_name)
         return out
-
-    def _safe_summary(self, stream, f: pathlib.Path):
-        try:
-            return self._reader(stream).get_summary()
-        except Exception:  # no summary section (file cut short): scanned instead
-            return None
 
     def messages(self, topics: Optional[Iterable[str]] = None) -> Iterator[BagMessage]:
         """Decoded messages of the given topics (all if None), all files merged in log-time order."""
@@ -104,27 +102,67 @@ class Bag:
         else:
             yield from heapq.merge(*streams, key=lambda m: m.log_time_ns)
 
-    def _iter_file(self, f: pathlib.Path, wanted: Optional[set], decode: bool = True) -> Iterator[BagMessage]:
-        from mcap.exceptions import McapError
+    def _has_summary(self, f: pathlib.Path) -> bool:
+        with open(f, "rb") as stream:
+            try:
+                return self._reader(stream).get_summary() is not None
+            except Exception:
+                return False
 
+    def _iter_file(self, f: pathlib.Path, wanted: Optional[set]) -> Iterator[BagMessage]:
+        if not self._has_summary(f):
+            yield from self._scan_file(f, wanted, decode=True)
+            return
         with open(f, "rb") as stream:
             reader = self._reader(stream)
-            try:
-                if decode:
-                    it = reader.iter_decoded_messages(topics=None if wanted is None else sorted(wanted),
-                                                      log_time_order=True)
-                    for schema, channel, message, decoded in it:
-                        yield BagMessage(channel.topic, schema.name if schema else "", message.log_time,
-                                         message.publish_time, decoded)
-                else:
-                    for schema, channel, message in reader.iter_messages(log_time_order=True):
-                        yield BagMessage(channel.topic, schema.name if schema else "", message.log_time,
-                                         message.publish_time, None)
-            except (McapError, EOFError, ValueError, KeyError) as exc:
-                # A record cut short at the end of the file (the writer died): what came before is kept.
-                if isinstance(exc, KeyError) or "decod" in str(exc).lower():
-                    raise BagError(f"{f}: cannot decode a message ({exc})") from exc
-                self.truncated.append(f)
+            it = reader.iter_decoded_messages(topics=None if wanted is None else sorted(wanted), log_time_order=True)
+            for schema, channel, message, decoded in it:
+                yield BagMessage(channel.topic, schema.name if schema else "", message.log_time, message.publish_time,
+                                 decoded)
+
+    def _scan_file(self, f: pathlib.Path, wanted: Optional[set], decode: bool) -> Iterator[BagMessage]:
+        """Read a file record by record (no summary, e.g. its writer was killed) up to the last complete record.
+        Messages come in file order, which a rosbag2 writer keeps close to log-time order."""
+        from mcap.records import Channel, Message, Schema
+        from mcap.stream_reader import StreamReader
+        from mcap_ros2.decoder import DecoderFactory
+
+        factory = DecoderFactory()
+        schemas: Dict[int, Schema] = {}
+        channels: Dict[int, Channel] = {}
+        decoders: Dict[int, Any] = {}
+        complete = False
+        with open(f, "rb") as stream:
+            records = StreamReader(stream).records
+            while True:
+                try:
+                    record = next(records)
+                except StopIteration:
+                    complete = True
+                    break
+                except Exception:  # a record cut short: the file ends here
+                    break
+                if isinstance(record, Schema):
+                    schemas[record.id] = record
+                elif isinstance(record, Channel):
+                    channels[record.id] = record
+                elif isinstance(record, Message):
+                    ch = channels.get(record.channel_id)
+                    if ch is None or (wanted is not None and ch.topic not in wanted):
+                        continue
+                    schema = schemas.get(ch.schema_id)
+                    decoded = None
+                    if decode:
+                        if ch.id not in decoders:
+                            decoders[ch.id] = factory.decoder_for(ch.message_encoding, schema)
+                            if decoders[ch.id] is None:
+                                raise BagError(f"{f}: topic {ch.topic}: no decoder for message encoding "
+                                               f"{ch.message_encoding!r} (schema {schema.name if schema else None})")
+                        decoded = decoders[ch.id](record.data)
+                    yield BagMessage(ch.topic, schema.name if schema else "", record.log_time, record.publish_time,
+                                     decoded)
+        if not complete and f not in self.truncated:
+            self.truncated.append(f)
 
     def metadata(self) -> Dict[str, Dict[str, str]]:
         """MCAP metadata records by name (the 'rosbag2' record, the recorder's 'vtap.*' records, ...)."""

@@ -192,6 +192,32 @@ def _log_profile(rec, msg) -> None:
     rec.log("profile/layer_curve", rr.LineStrips2D([np.stack([phi, mid_mm], axis=1)]))
 
 
+def default_blueprint():
+    """The viewer layout: the grains in 3D beside the time series, the tap curve and the layer profile."""
+    import rerun.blueprint as rrb
+
+    def series(name: str, *paths: str):
+        return rrb.TimeSeriesView(name=name, origin="/", contents=[f"{p}" for p in paths])
+
+    return rrb.Blueprint(rrb.Horizontal(
+        rrb.Spatial3DView(name="grains and container", origin="world"),
+        rrb.Vertical(
+            rrb.Tabs(series("packing fraction [1]", "metrics/bulk_packing_fraction",
+                            "metrics/apparent_packing_fraction"),
+                     series("apparent density [kg/m^3]", "metrics/apparent_density_kgpm3"),
+                     series("kinetic energy [J]", "metrics/kinetic_energy_j"),
+                     series("max speed [m/s]", "metrics/max_speed_mps"),
+                     series("bed height and plate [m]", "metrics/bed_height_m", "plate/height_m"),
+                     series("coordination number [1]", "metrics/mean_coordination_number")),
+            rrb.Tabs(series("tap curve: apparent density [kg/m^3]", "tap_curve/apparent_density_kgpm3"),
+                     series("tap curve: packing fraction [1]", "tap_curve/bulk_packing_fraction",
+                            "tap_curve/apparent_packing_fraction")),
+            rrb.Tabs(rrb.BarChartView(name="layer packing fraction (bottom to top)",
+                                      origin="profile/layer_packing_fraction"),
+                     rrb.Spatial2DView(name="layer profile: phi [1] vs height [mm]", origin="profile/layer_curve")),
+        ), column_shares=[3, 2]))
+
+
 class ViewerUnavailable(RuntimeError):
     """--spawn without a display, or the viewer could not start."""
 
@@ -217,7 +243,7 @@ def open_recording(out_rrd, recording_id: str, spawn: bool = False, serve_web: b
         sinks.append(rr.GrpcSink(f"rerun+http://127.0.0.1:{grpc_port}/proxy"))
     if serve_web:
         sinks.append(rr.GrpcServerSink(bind_ip="127.0.0.1", port=grpc_port))
-    rec.set_sinks(*sinks)
+    rec.set_sinks(*sinks, default_blueprint=default_blueprint())
     if serve_web:
         rr.serve_web_viewer(web_port=web_port, open_browser=False,
                             connect_to=f"rerun+http://127.0.0.1:{grpc_port}/proxy")

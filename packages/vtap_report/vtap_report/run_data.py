@@ -219,6 +219,21 @@ def _tap_report_from_bag(metadata: Dict[str, Dict[str, str]], attachments: Dict[
     return {}
 
 
+def _tap_report_topic(bag, topics: Dict[str, str]) -> Dict[str, Any]:
+    """The last vtap_interfaces/msg/TapReport message of the bag, if one was recorded."""
+    names = [t for t, ty in topics.items() if ty == "vtap_interfaces/msg/TapReport"]
+    last = None
+    for m in bag.messages(names):
+        last = m.message
+    if last is None:
+        return {}
+    out = {}
+    for k in TAP_REPORT_FIELDS:
+        v = getattr(last, k)
+        out[k] = list(v) if isinstance(v, (list, tuple, np.ndarray)) else v
+    return out
+
+
 def load_bag(bag_path: pathlib.Path) -> RunData:
     from vtap_report.bag_reader import Bag
     from vtap_report.pointcloud import decode_point_cloud
@@ -277,15 +292,21 @@ def load_bag(bag_path: pathlib.Path) -> RunData:
                                           f"{bag.path}: PackingMetrics (tap {k})"))
     data.grains_before, data.grains_after = before, after
     metadata, attachments = bag.metadata(), bag.attachments()
-    data.tap_report = _tap_report_from_bag(metadata, attachments)
+    data.tap_report = _tap_report_from_bag(metadata, attachments) or _tap_report_topic(bag, topics)
     if not data.tap_report:
         data.tap_report = computed_tap_report(scenario, data.taps, data.density_kgpm3, data.packing_fraction, mass)
         data.tap_report_computed = True
     prov: Dict[str, Any] = {"bag": str(bag.path)}
     for name, rec in metadata.items():
         for key, value in rec.items():
-            if "engine" in key.lower() or "engine" in name.lower():
+            if key == "engine_version" or (key.endswith("version") and "engine" in name.lower()):
                 prov.setdefault("engine_version", value)
+            elif key in ("hostname", "host"):
+                prov.setdefault("host", value)
+            elif key == "run_id":
+                prov.setdefault("run_id", value)
+            elif key in ("started_at_utc", "date_utc"):
+                prov.setdefault("date_utc", f"{value} (recording started)")
     info = (bag.path / "metadata.yaml") if bag.path.is_dir() else None
     if info is not None and info.is_file():
         try:
