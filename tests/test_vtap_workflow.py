@@ -47,6 +47,19 @@ def test_vtap_run_does_the_whole_test_through_ros_and_writes_the_report(tmp_path
     report = check_report(tmp_path / "run", "tiny")
     assert report["pour"]["particle_count"] == 120
     assert "Hausner ratio" in out.stdout
+    check_plots_and_summary(tmp_path / "run", report)
+
+
+def check_plots_and_summary(out: pathlib.Path, report: dict) -> None:
+    """The report `vtap run` writes at its end (vtap_report): PNGs, Markdown + HTML, the capture's extras."""
+    for name in ("tap_curve.png", "layer_profiles.png"):
+        assert (out / "report" / name).read_bytes()[:4] == b"\x89PNG", name
+    md = (out / "report" / "report.md").read_text()
+    assert "Hausner ratio" in md and "inverse-logarithmic" in md and "| seed | 3 |" in md
+    assert (out / "report" / "report.html").is_file()
+    assert [p["tap_index"] for p in report["profiles"]] == report["taps"]["tap_index"]
+    assert len(report["grains"]["before"]["z_m"]) == len(report["grains"]["after"]["z_m"]) == 120
+    assert report["provenance"]["engine_version"]
 
 
 def test_vtap_up_reports_a_killed_node():

@@ -14,7 +14,10 @@ from __future__ import annotations
 import math
 import pathlib
 
+from typing import Any, Dict, Optional
+
 import numpy as np
+import yaml
 
 REPO = pathlib.Path(__file__).resolve().parents[3]
 MSG_DIR = REPO / "msgs_config" / "vtap_interfaces" / "msg"
@@ -22,6 +25,7 @@ MSG_DIR = REPO / "msgs_config" / "vtap_interfaces" / "msg"
 N_GRAINS = 60
 TAPS = 12
 TAP_PERIOD_S = 0.1
+T0_S = 0.5               # the pour ends and tap 1 starts here [s, sim time]
 FRAMES_PER_TAP = 4
 LAW = dict(rho_f=1600.0, delta_rho=200.0, b=1.5, tau=2.0)   # kg/m^3, kg/m^3, 1, taps
 MASS_KG = 0.002
@@ -68,7 +72,10 @@ def write_bag(path: pathlib.Path, two_species: bool = True) -> pathlib.Path:
     return path
 
 
-def write_mcap(path: pathlib.Path, chunk_size: int = 4096, with_scenario: bool = True) -> pathlib.Path:
+def write_mcap(path: pathlib.Path, chunk_size: int = 4096, with_scenario: bool = True,
+               tap_report: Optional[Dict[str, Any]] = None) -> pathlib.Path:
+    """tap_report: stored as the recorder stores the final TapReport (metadata record 'vtap_tap_report', every
+    field as text, lists as YAML flow sequences, plus the whole as 'yaml')."""
     from mcap.writer import Writer
 
     ts = _typestore()
@@ -82,6 +89,10 @@ def write_mcap(path: pathlib.Path, chunk_size: int = 4096, with_scenario: bool =
         if with_scenario:
             w.add_metadata("vtap_scenario", {"name": "synthetic", "seed": "11", "yaml": SCENARIO_YAML})
             w.add_attachment(0, 0, "scenario.yaml", "application/yaml", SCENARIO_YAML.encode())
+        if tap_report is not None:
+            record = {k: yaml.safe_dump(v, default_flow_style=True).strip() if isinstance(v, list) else str(v)
+                      for k, v in tap_report.items()}
+            w.add_metadata("vtap_tap_report", {**record, "yaml": yaml.safe_dump(tap_report, sort_keys=False)})
         for seq, (topic, msg, t) in enumerate(events(ts, True)):
             ns = int(t * 1e9) + 1000
             w.add_message(channels[topic], ns, bytes(ts.serialize_cdr(msg, TOPICS[topic])), ns, seq)
@@ -112,20 +123,24 @@ def events(ts, two_species: bool = True):
         sec = int(math.floor(t))
         return Time(sec=sec, nanosec=int(round((t - sec) * 1e9)))
 
-    for tap in range(TAPS + 1):
-        t_read = tap * TAP_PERIOD_S
-        rho = density(tap)
+    def metrics_msg(tap: int, rho: float, t: float):
         h = MASS_KG / (rho * math.pi * DIAMETER_M ** 2 / 4)
-        edges = np.linspace(0.0, h, 6)
         phi_layers = np.full(5, rho / 2500.0) * np.array([1.02, 1.01, 1.0, 0.99, 0.9])
-        metrics = T["vtap_interfaces/msg/PackingMetrics"](
-            header=Header(stamp=stamp(t_read), frame_id="container"), tap_index=tap, particle_count=N_GRAINS,
+        return T["vtap_interfaces/msg/PackingMetrics"](
+            header=Header(stamp=stamp(t), frame_id="container"), tap_index=tap, particle_count=N_GRAINS,
             total_mass_kg=MASS_KG, bulk_packing_fraction=rho / 2500.0 * 1.01, bed_height_m=h,
             apparent_density_kgpm3=rho, apparent_packing_fraction=rho / 2500.0,
-            layer_edges_m=edges, layer_packing_fraction=phi_layers, kinetic_energy_j=1e-6 * (tap % 3),
-            max_speed_mps=0.05 + 0.01 * tap, mean_coordination_number=5.5)
+            layer_edges_m=np.linspace(0.0, h, 6), layer_packing_fraction=phi_layers,
+            kinetic_energy_j=1e-6 * (tap % 3), max_speed_mps=0.05 + 0.01 * tap, mean_coordination_number=5.5)
+
+    # Periodic metrics of the pour (tap_index 0, a loose falling bed): not the untapped reading.
+    for t in (0.1, 0.3):
+        yield ("/clock", T["rosgraph_msgs/msg/Clock"](clock=stamp(t)), t)
+        yield ("/vtap/packing_metrics", metrics_msg(0, 900.0, t), t)
+    for tap in range(TAPS + 1):
+        t_read = T0_S + tap * TAP_PERIOD_S
         yield ("/clock", T["rosgraph_msgs/msg/Clock"](clock=stamp(t_read)), t_read)
-        yield ("/vtap/packing_metrics", metrics, t_read)
+        yield ("/vtap/packing_metrics", metrics_msg(tap, density(tap), t_read), t_read)
         if tap == TAPS:
             break
         # Frame 0 at the reading (container at rest on the anvil), then frames during the next tap's lift.
@@ -150,3 +165,5 @@ def events(ts, two_species: bool = True):
             yield ("/clock", T["rosgraph_msgs/msg/Clock"](clock=stamp(t)), t)
             yield ("/vtap/container_pose", pose, t)
             yield ("/vtap/particles", cloud, t)
+            if k == 1:  # a periodic message mid-tap: it still carries the taps completed, the bed is in the air
+                yield ("/vtap/packing_metrics", metrics_msg(tap, density(tap) - 30.0, t), t)

@@ -65,7 +65,8 @@ def test_vtap_rerun_converts_a_rosbags_bag(rosbags_bag, tmp_path):
     assert taps == list(range(synthetic_bag.TAPS + 1))
     np.testing.assert_allclose(rho, [synthetic_bag.density(n) for n in taps])
     sim_time = column(chunks, "/tap_curve/apparent_density_kgpm3", "sim_time")
-    assert [t.total_seconds() for t in sim_time] == pytest.approx([n * synthetic_bag.TAP_PERIOD_S for n in taps])
+    expected_s = [synthetic_bag.T0_S + n * synthetic_bag.TAP_PERIOD_S for n in taps]
+    assert [t.total_seconds() for t in sim_time] == pytest.approx(expected_s)
     plate = [v[0] for v in column(chunks, "/plate/height_m", "Scalars:scalars")]
     assert max(plate) == pytest.approx(0.001, rel=0.1) and min(plate) == 0.0
     assert len(column(chunks, "/world/container/outline", "LineStrips3D:strips", static=True)) == 1

@@ -12,7 +12,8 @@ geometry_msgs/msg/PoseStamped, rosgraph_msgs/msg/Clock), so a renamed namespace 
                                           apparent_density_kgpm3, bed_height_m, kinetic_energy_j, max_speed_mps,
                                           mean_coordination_number (every PackingMetrics)
     plate/height_m                        Scalars: container offset (every PoseStamped)
-    tap_curve/<field>                     Scalars: the reading after each tap (first PackingMetrics of a tap index)
+    tap_curve/<field>                     Scalars: the reading after each tap (first PackingMetrics of a tap index
+                                          k >= 1; for k = 0 the last one before the container first moves)
     profile/layer_packing_fraction        BarChart: solid fraction per layer, bottom to top (every reading)
     profile/layer_curve                   LineStrips2D: (packing fraction [1], layer mid-height [mm])
     info/scenario                         TextDocument (static): the scenario text, when the bag has it
@@ -131,6 +132,22 @@ def export_bag(bag: Bag, rec, options: RerunOptions) -> ExportStats:
     tap = 0
     taps_seen = set()
     container_z, container_vz, last_pose_t = 0.0, 0.0, None
+    pending_tap0 = None     # the untapped bed's reading: the last tap-0 metrics before the container first moves
+    moved = False
+
+    def log_reading(msg) -> None:
+        rec.set_time("sim_time", duration=stamp_s(msg.header))
+        rec.set_time("tap", sequence=int(msg.tap_index))
+        taps_seen.add(int(msg.tap_index))
+        for name in TAP_CURVE_FIELDS:
+            rec.log(f"tap_curve/{name}", rr.Scalars([float(getattr(msg, name))]))
+        _log_profile(rec, msg)
+
+    def started_moving() -> None:
+        nonlocal moved, pending_tap0
+        if not moved and pending_tap0 is not None:
+            log_reading(pending_tap0)
+        moved, pending_tap0 = True, None
 
     for m in bag.messages(set(clouds) | set(metrics) | set(poses) | set(clocks)):
         stats.messages[m.type_name] = stats.messages.get(m.type_name, 0) + 1
@@ -138,26 +155,31 @@ def export_bag(bag: Bag, rec, options: RerunOptions) -> ExportStats:
         if m.type_name == T_CLOCK:
             continue  # sim time is taken from every message's own stamp; /clock adds nothing to draw
         t = stamp_s(msg.header)
-        rec.set_time("sim_time", duration=t)
         if m.type_name == T_METRICS:
             tap = int(msg.tap_index)
+            if tap >= 1:
+                started_moving()
+            rec.set_time("sim_time", duration=t)
             rec.set_time("tap", sequence=tap)
             for name in METRIC_FIELDS:
                 rec.log(f"metrics/{name}", rr.Scalars([float(getattr(msg, name))]))
-            if tap not in taps_seen:  # the reading that set this tap index (see vtap_sim's README, rule 4)
-                taps_seen.add(tap)
-                for name in TAP_CURVE_FIELDS:
-                    rec.log(f"tap_curve/{name}", rr.Scalars([float(getattr(msg, name))]))
-                _log_profile(rec, msg)
+            if tap == 0 and not moved:
+                pending_tap0 = msg
+            elif tap >= 1 and tap not in taps_seen:  # the reading that set this tap index (vtap_sim README rule 4)
+                log_reading(msg)
         elif m.type_name == T_POSE:
-            rec.set_time("tap", sequence=tap)
             z = float(msg.pose.position.z)
+            if abs(z) > 1e-9:
+                started_moving()
+            rec.set_time("sim_time", duration=t)
+            rec.set_time("tap", sequence=tap)
             if last_pose_t is not None and t > last_pose_t:
                 container_vz = (z - container_z) / (t - last_pose_t)
             container_z, last_pose_t = z, t
             rec.log("world/container", rr.Transform3D(translation=[0.0, 0.0, z]))
             rec.log("plate/height_m", rr.Scalars([z]))
         elif m.type_name == T_CLOUD:
+            rec.set_time("sim_time", duration=t)
             rec.set_time("tap", sequence=tap)
             g = decode_point_cloud(msg)
             xyz = np.stack([g["x"], g["y"], g["z"]], axis=1)
@@ -172,6 +194,7 @@ def export_bag(bag: Bag, rec, options: RerunOptions) -> ExportStats:
             rec.log("world/particles", rr.Points3D(xyz, radii=g["radius"], colors=colours,
                                                    class_ids=g.get("species")))
             stats.particle_frames += 1
+    started_moving()
     stats.taps = max(taps_seen) if taps_seen else 0
     stats.wall_s = time.monotonic() - started
     return stats

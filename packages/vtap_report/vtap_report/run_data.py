@@ -9,8 +9,9 @@ and "provenance" blocks are written by `vtap run` through vtap_report.run_captur
 From a bag, the tap curve is the READING of each tap: the simulation publishes a PackingMetrics with tap_index = k
 when it measures the bed at the end of tap k (vtap_sim README, rule 4), and the periodic messages after it carry
 the same k, so the reading is the first message of each k >= 1. For k = 0 (the untapped bed) it is the last tap-0
-message before the container first moves. The grains "before" are the last particle frame before the container
-first moves, "after" the last frame of the bag; heights are taken above the container base.
+message stamped before the container first moves. The grains "before" are the last particle frame stamped before
+the container first moves, "after" the last frame of the bag; heights are taken above the container base. These
+are the rules of vtap_report.run_capture.CaptureState, which `vtap run` applies live.
 """
 from __future__ import annotations
 
@@ -189,10 +190,6 @@ def load_run_dir(run_dir: pathlib.Path) -> RunData:
 
 
 # ---- bag -------------------------------------------------------------------------------------------------------
-def _stamp(header) -> float:
-    return float(header.stamp.sec) + float(header.stamp.nanosec) * 1e-9
-
-
 def _tap_report_from_bag(metadata: Dict[str, Dict[str, str]], attachments: Dict[str, bytes]) -> Dict[str, Any]:
     texts = [v for name, rec in metadata.items() if "tap_report" in name.lower() or "tapreport" in name.lower()
              for v in rec.values()]
@@ -236,8 +233,8 @@ def _tap_report_topic(bag, topics: Dict[str, str]) -> Dict[str, Any]:
 
 def load_bag(bag_path: pathlib.Path) -> RunData:
     from vtap_report.bag_reader import Bag
-    from vtap_report.pointcloud import decode_point_cloud
     from vtap_report.rerun_export import T_CLOUD, T_METRICS, T_POSE
+    from vtap_report.run_capture import CaptureState
     from vtap_report.scenario_info import find_scenario
 
     bag = Bag(bag_path)
@@ -248,49 +245,25 @@ def load_bag(bag_path: pathlib.Path) -> RunData:
                            f"{', '.join(sorted(topics)) or 'none'})")
     clouds = [t for t, ty in topics.items() if ty == T_CLOUD]
     poses = [t for t, ty in topics.items() if ty == T_POSE and "container" in t]
-    readings: Dict[int, Any] = {}
-    last_tap0 = None
-    moved = False
-    container_z = 0.0
-    before = after = None
-    mass = math.nan
+    capture = CaptureState()   # the same rules as `vtap run` live: readings, grains before/after
+    handlers = {T_POSE: capture.on_pose, T_METRICS: capture.on_metrics, T_CLOUD: capture.on_cloud}
     for m in bag.messages(set(metrics_topics) | set(clouds) | set(poses)):
-        msg = m.message
-        if m.type_name == T_POSE:
-            container_z = float(msg.pose.position.z)
-            moved = moved or abs(container_z) > 1e-9
-        elif m.type_name == T_METRICS:
-            k = int(msg.tap_index)
-            mass = float(msg.total_mass_kg)
-            if k == 0 and not moved:
-                last_tap0 = msg
-            elif k >= 1:
-                moved = True
-                readings.setdefault(k, msg)
-        else:
-            g = decode_point_cloud(msg)
-            grains = Grains(g["z"].astype(np.float64) - container_z, g["radius"].astype(np.float64),
-                            g.get("species", np.zeros(g["z"].size, dtype=np.uint32)).astype(np.int64))
-            if not moved:
-                before = grains
-            after = grains
-    if last_tap0 is not None:
-        readings[0] = last_tap0
+        handlers[m.type_name](m.message)
+    readings = capture.readings()
     if not readings:
         raise RunDataError(f"{bag.path}: {', '.join(metrics_topics)} has no message")
-    order = sorted(readings)
-    msgs = [readings[k] for k in order]
     scenario = find_scenario(bag.metadata(), bag.attachments())
-    data = RunData(source=str(bag.path), kind="bag", scenario=scenario, taps=np.asarray(order, dtype=np.int64),
-                   density_kgpm3=np.array([x.apparent_density_kgpm3 for x in msgs], dtype=np.float64),
-                   packing_fraction=np.array([x.bulk_packing_fraction for x in msgs], dtype=np.float64),
-                   bed_height_m=np.array([x.bed_height_m for x in msgs], dtype=np.float64))
-    for k, x in zip(order, msgs, strict=True):
-        if len(x.layer_packing_fraction):
-            data.profiles.append(_profile({"tap_index": k, "layer_edges_m": list(x.layer_edges_m),
-                                           "layer_packing_fraction": list(x.layer_packing_fraction)},
-                                          f"{bag.path}: PackingMetrics (tap {k})"))
-    data.grains_before, data.grains_after = before, after
+    data = RunData(source=str(bag.path), kind="bag", scenario=scenario,
+                   taps=np.array([r["tap_index"] for r in readings], dtype=np.int64),
+                   density_kgpm3=np.array([r["apparent_density_kgpm3"] for r in readings], dtype=np.float64),
+                   packing_fraction=np.array([r["bulk_packing_fraction"] for r in readings], dtype=np.float64),
+                   bed_height_m=np.array([r["bed_height_m"] for r in readings], dtype=np.float64))
+    data.profiles = [_profile(r, f"{bag.path}: PackingMetrics (tap {r['tap_index']})") for r in readings
+                     if r["layer_packing_fraction"]]
+    captured = capture.to_dict()["grains"]
+    data.grains_before = _grains(captured["before"], f"{bag.path}: particles") if captured["before"] else None
+    data.grains_after = _grains(captured["after"], f"{bag.path}: particles") if captured["after"] else None
+    mass = readings[-1]["total_mass_kg"]
     metadata, attachments = bag.metadata(), bag.attachments()
     data.tap_report = _tap_report_from_bag(metadata, attachments) or _tap_report_topic(bag, topics)
     if not data.tap_report:
