@@ -34,6 +34,8 @@ def test_report_from_a_rosbags_bag(rosbags_bag, tmp_path):
     data = result.data
     assert data.tap_report_computed
     assert data.tap_report["hausner_ratio"] == pytest.approx(synthetic_bag.density(12) / synthetic_bag.density(0))
+    assert data.tap_report["bulk_packing_fraction"] == pytest.approx(synthetic_bag.density(0) / 2500 * 1.01)
+    np.testing.assert_allclose(data.apparent_packing_fraction, [synthetic_bag.density(n) / 2500 for n in range(13)])
     md = (tmp_path / "r" / "report.md").read_text()
     for text in ("Hausner ratio", "Carr compressibility index", "flowability (USP <1174>)", "excellent",
                  "rho_f", "beta", "+/-", "Segregation by species", "| 1 |", "computed here from the tap curve"):
@@ -127,6 +129,7 @@ def test_report_from_a_run_dir_in_the_vtap_run_format(tmp_path):
     assert "| seed | 3 |" in md and "| engine version | " in md and "8 taps:" in md
     data = load_run(run)
     assert [p.tap_index for p in data.profiles] == list(range(9))
+    assert data.bulk_packing_fraction is not None and len(data.bulk_packing_fraction) == 9
     assert data.grains_before is not None and data.grains_after is not None
     assert "rho_f" in proc.stdout and "6 files" in proc.stdout
 

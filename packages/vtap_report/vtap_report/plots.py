@@ -45,7 +45,11 @@ def tap_curve_png(data: RunData, fits: Dict[str, FitResult], path: pathlib.Path)
     ax.set_title(f"Tap curve — {data.name}")
     ax.grid(alpha=0.3)
     ax.legend(loc="lower right", fontsize=6.5)
-    ax2.plot(n, data.packing_fraction, "s-", color="tab:blue", ms=3, lw=1, label="bulk packing fraction")
+    ax2.plot(n, data.apparent_packing_fraction, "s-", color="tab:blue", ms=3, lw=1,
+             label="apparent packing fraction (mass / solid density / read volume)")
+    if data.bulk_packing_fraction is not None:
+        ax2.plot(n, data.bulk_packing_fraction, "o--", color="tab:purple", ms=3, lw=1,
+                 label="bulk packing fraction (exact, bulk region)")
     ax2.set_xlabel("taps n [1]")
     ax2.set_ylabel("packing fraction φ [1]")
     ax2.grid(alpha=0.3)

@@ -54,6 +54,7 @@ class CaptureState:
         k, t = int(msg.tap_index), _stamp(msg)
         reading = {"tap_index": k, "sim_time_s": t, "apparent_density_kgpm3": float(msg.apparent_density_kgpm3),
                    "bulk_packing_fraction": float(msg.bulk_packing_fraction), "bed_height_m": float(msg.bed_height_m),
+                   "apparent_packing_fraction": float(msg.apparent_packing_fraction),
                    "total_mass_kg": float(msg.total_mass_kg),
                    "layer_edges_m": [float(v) for v in msg.layer_edges_m],
                    "layer_packing_fraction": [float(v) for v in msg.layer_packing_fraction]}
@@ -87,7 +88,7 @@ class CaptureState:
                 self._after, self._after_stamp = grains, t
 
     def to_dict(self) -> Dict[str, Any]:
-        keep = ("tap_index", "sim_time_s", "layer_edges_m", "layer_packing_fraction")
+        keep = ("tap_index", "sim_time_s", "bulk_packing_fraction", "layer_edges_m", "layer_packing_fraction")
         profiles = [{k: r[k] for k in keep} for r in self.readings() if r["layer_packing_fraction"]]
         with self._lock:
             out: Dict[str, Any] = {"profiles": profiles, "grains": {"before": self._before, "after": self._after}}

@@ -66,8 +66,9 @@ class RunData:
     scenario: Optional[Dict[str, Any]]
     taps: np.ndarray                            # tap counts of the curve [1]
     density_kgpm3: np.ndarray                   # apparent density after each tap [kg/m^3]
-    packing_fraction: np.ndarray                # bulk solid fraction after each tap [1]
+    apparent_packing_fraction: np.ndarray       # mass / (solid density x read volume) after each tap [1]
     bed_height_m: np.ndarray
+    bulk_packing_fraction: Optional[np.ndarray] = None   # exact solid fraction of the bulk region [1], if known
     profiles: List[Profile] = field(default_factory=list)
     grains_before: Optional[Grains] = None
     grains_after: Optional[Grains] = None
@@ -112,7 +113,8 @@ def _grains(d: Dict[str, Any], where: str) -> Grains:
 
 
 def computed_tap_report(scenario: Optional[dict], taps, density, packing, mass_kg: float) -> Dict[str, Any]:
-    """The TapReport numbers from the tap curve (V = m / rho), when no TapReport was recorded."""
+    """The TapReport numbers from the tap curve (V = m / rho), when no TapReport was recorded; `packing` is the bulk
+    packing fraction of each reading (first = bulk, last = tapped, as vtap_tapper reports them)."""
     from vtap_tapper.tap_report import report_numbers
 
     if len(taps) < 2 or not mass_kg > 0:
@@ -165,8 +167,12 @@ def load_run_dir(run_dir: pathlib.Path) -> RunData:
         except yaml.YAMLError as exc:
             raise RunDataError(f"{path}: field 'scenario_yaml' is not YAML ({exc})") from exc
     data = RunData(source=str(run_dir), kind="run dir", scenario=scenario, taps=taps, density_kgpm3=rho,
-                   packing_fraction=phi, bed_height_m=h)
+                   apparent_packing_fraction=phi, bed_height_m=h)
     data.profiles = [_profile(p, f"{path}: profiles[{i}]") for i, p in enumerate(d.get("profiles", []))]
+    bulk = {int(p["tap_index"]): p["bulk_packing_fraction"] for p in d.get("profiles", [])
+            if isinstance(p, dict) and "bulk_packing_fraction" in p and "tap_index" in p}
+    if bulk and all(int(k) in bulk for k in taps):
+        data.bulk_packing_fraction = np.array([bulk[int(k)] for k in taps], dtype=np.float64)
     grains = d.get("grains", {}) or {}
     if grains.get("before"):
         data.grains_before = _grains(grains["before"], f"{path}: grains.before")
@@ -256,8 +262,10 @@ def load_bag(bag_path: pathlib.Path) -> RunData:
     data = RunData(source=str(bag.path), kind="bag", scenario=scenario,
                    taps=np.array([r["tap_index"] for r in readings], dtype=np.int64),
                    density_kgpm3=np.array([r["apparent_density_kgpm3"] for r in readings], dtype=np.float64),
-                   packing_fraction=np.array([r["bulk_packing_fraction"] for r in readings], dtype=np.float64),
-                   bed_height_m=np.array([r["bed_height_m"] for r in readings], dtype=np.float64))
+                   apparent_packing_fraction=np.array([r["apparent_packing_fraction"] for r in readings],
+                                                      dtype=np.float64),
+                   bed_height_m=np.array([r["bed_height_m"] for r in readings], dtype=np.float64),
+                   bulk_packing_fraction=np.array([r["bulk_packing_fraction"] for r in readings], dtype=np.float64))
     data.profiles = [_profile(r, f"{bag.path}: PackingMetrics (tap {r['tap_index']})") for r in readings
                      if r["layer_packing_fraction"]]
     captured = capture.to_dict()["grains"]
@@ -267,7 +275,8 @@ def load_bag(bag_path: pathlib.Path) -> RunData:
     metadata, attachments = bag.metadata(), bag.attachments()
     data.tap_report = _tap_report_from_bag(metadata, attachments) or _tap_report_topic(bag, topics)
     if not data.tap_report:
-        data.tap_report = computed_tap_report(scenario, data.taps, data.density_kgpm3, data.packing_fraction, mass)
+        data.tap_report = computed_tap_report(scenario, data.taps, data.density_kgpm3, data.bulk_packing_fraction,
+                                              mass)
         data.tap_report_computed = True
     prov: Dict[str, Any] = {"bag": str(bag.path)}
     for name, rec in metadata.items():

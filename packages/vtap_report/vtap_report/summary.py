@@ -85,6 +85,16 @@ def segregation_rows(before: Optional[Grains], after: Optional[Grains]) -> List[
     return rows
 
 
+CURVE_HEADER = ("taps n", "apparent density [kg/m³]", "apparent packing fraction [1]", "bulk packing fraction [1]",
+                "bed height [mm]")
+
+
+def curve_rows(data: RunData) -> List[Tuple[str, ...]]:
+    bulk = data.bulk_packing_fraction if data.bulk_packing_fraction is not None else [math.nan] * len(data.taps)
+    return [(str(int(n)), f"{r:.3f}", f"{p:.5f}", _num(b, ".5f"), f"{h * 1e3:.4f}") for n, r, p, b, h in
+            zip(data.taps, data.density_kgpm3, data.apparent_packing_fraction, bulk, data.bed_height_m, strict=True)]
+
+
 def provenance_rows(data: RunData) -> List[Tuple[str, str]]:
     sc = data.scenario or {}
     p = data.provenance
@@ -121,9 +131,7 @@ def markdown(data: RunData, fits: Dict[str, FitResult], images: Dict[str, str]) 
     if "tap_curve" in images:
         lines += [f"![tap curve]({images['tap_curve']})", ""]
     lines += ["```", *(_fit_lines(fits) or ["no fit"]), "```", ""]
-    lines += ["| taps n | apparent density [kg/m³] | packing fraction [1] | bed height [mm] |", "|---|---|---|---|"]
-    lines += [f"| {int(n)} | {r:.3f} | {p:.5f} | {h * 1e3:.4f} |" for n, r, p, h in
-              zip(data.taps, data.density_kgpm3, data.packing_fraction, data.bed_height_m, strict=True)]
+    lines += _md_table(CURVE_HEADER, curve_rows(data))
     lines += ["", "## Layer density profile", ""]
     lines += [f"![layer profiles]({images['layer_profiles']})" if "layer_profiles" in images
               else "No layer profile recorded.", ""]
@@ -162,10 +170,7 @@ def html_page(data: RunData, fits: Dict[str, FitResult], images: Dict[str, str])
     if "tap_curve" in images:
         parts.append(f"<img src='{e(images['tap_curve'])}' alt='tap curve'>")
     parts.append("<pre>" + e("\n".join(_fit_lines(fits))) + "</pre>")
-    parts.append(_html_table(("taps n", "apparent density [kg/m³]", "packing fraction [1]", "bed height [mm]"),
-                             [(int(n), f"{r:.3f}", f"{p:.5f}", f"{h * 1e3:.4f}") for n, r, p, h in
-                              zip(data.taps, data.density_kgpm3, data.packing_fraction, data.bed_height_m,
-                                  strict=True)]))
+    parts.append(_html_table(CURVE_HEADER, curve_rows(data)))
     parts.append("<h2>Layer density profile</h2>")
     parts.append(f"<img src='{e(images['layer_profiles'])}' alt='layer profiles'>" if "layer_profiles" in images
                  else "<p>No layer profile recorded.</p>")
