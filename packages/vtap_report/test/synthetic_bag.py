@@ -73,7 +73,7 @@ def write_bag(path: pathlib.Path, two_species: bool = True) -> pathlib.Path:
 
 
 def write_mcap(path: pathlib.Path, chunk_size: int = 4096, with_scenario: bool = True,
-               tap_report: Optional[Dict[str, Any]] = None) -> pathlib.Path:
+               tap_report: Optional[Dict[str, Any]] = None, t_range_s=(-math.inf, math.inf)) -> pathlib.Path:
     """tap_report: stored as the recorder stores the final TapReport (metadata record 'vtap_tap_report', every
     field as text, lists as YAML flow sequences, plus the whole as 'yaml')."""
     from mcap.writer import Writer
@@ -94,6 +94,8 @@ def write_mcap(path: pathlib.Path, chunk_size: int = 4096, with_scenario: bool =
                       for k, v in tap_report.items()}
             w.add_metadata("vtap_tap_report", {**record, "yaml": yaml.safe_dump(tap_report, sort_keys=False)})
         for seq, (topic, msg, t) in enumerate(events(ts, True)):
+            if not t_range_s[0] <= t < t_range_s[1]:
+                continue
             ns = int(t * 1e9) + 1000
             w.add_message(channels[topic], ns, bytes(ts.serialize_cdr(msg, TOPICS[topic])), ns, seq)
         w.finish()

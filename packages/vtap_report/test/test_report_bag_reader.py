@@ -45,6 +45,17 @@ def test_a_single_mcap_file_with_the_scenario_as_metadata_and_attachment(mcap_fi
     assert container_geometry(scenario, diameter_m=0.02).diameter_m == 0.02   # the CLI wins
 
 
+def test_a_split_bag_is_merged_in_log_time_order(tmp_path):
+    split = tmp_path / "split"
+    split.mkdir()
+    synthetic_bag.write_mcap(split / "split_1.mcap", t_range_s=(0.9, 99.0), with_scenario=False)
+    synthetic_bag.write_mcap(split / "split_0.mcap", t_range_s=(-1.0, 0.9))
+    bag = Bag(split)
+    assert [f.name for f in bag.files] == ["split_0.mcap", "split_1.mcap"]
+    times = [m.log_time_ns for m in bag.messages()]
+    assert len(times) == sum(EXPECTED_COUNTS.values()) and times == sorted(times)
+
+
 def test_a_file_cut_short_is_read_up_to_its_last_complete_chunk(mcap_file, tmp_path):
     data = mcap_file.read_bytes()
     cut = tmp_path / "cut.mcap"

@@ -115,7 +115,7 @@ def segregation_png(data: RunData, path: pathlib.Path) -> Optional[pathlib.Path]
             ax.plot(frac, 0.5 * (bins[1:] + bins[:-1]), "-o", ms=3, color=f"C{i}",
                     label=f"species {s} (n = {z.size}, mean z = {z.mean():.2f} mm)")
         ax.set_title(title)
-        ax.set_xlabel("number fraction of the species per slab [1]")
+        ax.set_xlabel("fraction of the species' grains in each height slab [1]")
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7)
     axes[0].set_ylabel("grain centre height above the base z [mm]")
