@@ -111,3 +111,10 @@ def test_mobility_is_displacement_relative_to_the_container():
     assert colours.shape == (2, 3) and colours[1].tolist() == [215, 215, 215]
     assert species_colours(np.array([0, 1, 10])).tolist()[0] == species_colours(np.array([10])).tolist()[0]
     assert speed_colours(np.array([0.0, 1.0, 5.0]), 1.0).shape == (3, 3)
+
+
+def test_vtap_help_lists_rerun_and_report():
+    proc = subprocess.run([str(VTAP), "--help"], capture_output=True, text=True, timeout=60)
+    assert proc.returncode == 0 and "rerun" in proc.stdout and "report" in proc.stdout
+    proc = subprocess.run([str(VTAP), "rerun", "x", "--color", "rainbow"], capture_output=True, text=True, timeout=60)
+    assert proc.returncode == 2 and "invalid choice: 'rainbow'" in proc.stderr

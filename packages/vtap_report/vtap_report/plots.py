@@ -44,7 +44,7 @@ def tap_curve_png(data: RunData, fits: Dict[str, FitResult], path: pathlib.Path)
     ax.set_ylabel("apparent density ρ [kg/m³]")
     ax.set_title(f"Tap curve — {data.name}")
     ax.grid(alpha=0.3)
-    ax.legend(loc="lower right", fontsize=6.5)
+    ax.legend(loc="best", fontsize=6.5, framealpha=0.85)
     ax2.plot(n, data.apparent_packing_fraction, "s-", color="tab:blue", ms=3, lw=1,
              label="apparent packing fraction (mass / solid density / read volume)")
     if data.bulk_packing_fraction is not None:
