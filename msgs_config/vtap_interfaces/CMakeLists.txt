@@ -12,6 +12,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/PlateTrajectory.msg"
   "srv/LoadScenario.srv"
   "srv/Checkpoint.srv"
+  "srv/StartRecording.srv"
   "action/RunTaps.action"
   "action/Pour.action"
   DEPENDENCIES builtin_interfaces std_msgs

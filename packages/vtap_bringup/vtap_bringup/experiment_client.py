@@ -18,7 +18,7 @@ from rclpy.executors import MultiThreadedExecutor
 from rclpy.node import Node
 from std_srvs.srv import Trigger
 from vtap_interfaces.action import Pour, RunTaps
-from vtap_interfaces.srv import LoadScenario
+from vtap_interfaces.srv import LoadScenario, StartRecording
 
 NAMESPACE = "/vtap"
 DISCOVERY_SETTLE_S = 1.0
@@ -43,6 +43,8 @@ class ExperimentClient:
         self._reset = self.node.create_client(Trigger, f"{ns}/reset")
         self._pour = ActionClient(self.node, Pour, f"{ns}/pour")
         self._taps = ActionClient(self.node, RunTaps, f"{ns}/run_taps")
+        self._rec_start = self.node.create_client(StartRecording, f"{ns}/recorder/start")
+        self._rec_stop = self.node.create_client(Trigger, f"{ns}/recorder/stop")
 
     def close(self) -> None:
         self._executor.shutdown(timeout_sec=2.0)
@@ -76,6 +78,22 @@ class ExperimentClient:
 
     def nodes_present(self, timeout_s: float = 2.0) -> bool:
         return self._load.wait_for_service(timeout_sec=timeout_s)
+
+    def recorder_present(self, timeout_s: float = 2.0) -> bool:
+        return self._rec_start.wait_for_service(timeout_sec=timeout_s) and self._rec_stop.wait_for_service(
+            timeout_sec=timeout_s)
+
+    # ---- recording (vtap_recorder) ------------------------------------------------------------------------------
+    def start_recording(self, bag_name: str, output_dir: str, scenario_yaml: str = "", scenario_path: str = "",
+                        metadata: Optional[dict] = None, timeout_s: float = 30.0) -> StartRecording.Response:
+        metadata = metadata or {}
+        request = StartRecording.Request(bag_name=bag_name, output_dir=output_dir, scenario_yaml=scenario_yaml,
+                                         scenario_path=scenario_path, metadata_keys=list(metadata),
+                                         metadata_values=[str(v) for v in metadata.values()])
+        return self._wait(self._rec_start.call_async(request), "recorder/start", timeout_s)
+
+    def stop_recording(self, timeout_s: float = 30.0) -> Trigger.Response:
+        return self._wait(self._rec_stop.call_async(Trigger.Request()), "recorder/stop", timeout_s)
 
     # ---- the workflow ------------------------------------------------------------------------------------------
     def load_scenario(self, path: str = "", yaml_text: str = "", timeout_s: float = 60.0) -> LoadScenario.Response:

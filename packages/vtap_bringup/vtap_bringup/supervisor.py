@@ -1,6 +1,6 @@
 """Start the vtap nodes as separate processes and watch them: a node that exits is reported, never silently lost.
 
-    with NodeSet(["sim", "tapper"], scenario="scenarios/smoke.yaml") as nodes:
+    with NodeSet(["sim", "tapper", "recorder"], scenario="scenarios/smoke.yaml") as nodes:
         nodes.check()          # raises NodeExited naming the node, its pid and how it ended
 """
 from __future__ import annotations
@@ -17,6 +17,7 @@ from typing import Dict, List, Optional, Sequence
 NODES: Dict[str, tuple] = {
     "sim": ("vtap_sim.simulation_node", "vtap_sim.yaml"),
     "tapper": ("vtap_tapper.tapper_node", "vtap_tapper.yaml"),
+    "recorder": ("vtap_recorder.recorder_node", "vtap_recorder.yaml"),
 }
 
 
@@ -54,9 +55,12 @@ def node_argv(name: str, ros_args: Sequence[str] = ()) -> List[str]:
     if "--params-file" not in args:
         params = find_params_file(name)
         if params is not None:
+            # the file first, so that -p overrides given on the command line win over it
+            at = args.index("--ros-args") + 1 if "--ros-args" in args else len(args)
             if "--ros-args" not in args:
-                args = ["--ros-args", *args]
-            args = args + ["--params-file", str(params)]
+                args.append("--ros-args")
+                at += 1
+            args[at:at] = ["--params-file", str(params)]
     return [f"vtap_{name}", *args]
 
 
@@ -82,6 +86,8 @@ class NodeSet:
             ros_args: List[str] = []
             if name == "sim" and self.scenario:
                 ros_args = ["--ros-args", "-p", f"scenario_path:={pathlib.Path(self.scenario).resolve()}"]
+            if name == "recorder":  # idle until a run starts a bag (vtap/recorder/start names it by run id)
+                ros_args = ["--ros-args", "-p", "autostart:=false"]
             cmd = [sys.executable, "-m", "vtap_bringup.cli", "node", name, *ros_args]
             out = None
             if self.log_dir is not None:

@@ -1,4 +1,4 @@
-"""`vtap node sim|tapper [--ros-args ...]`: run one node in this process (the checkout's params file by default)."""
+"""`vtap node sim|tapper|recorder [--ros-args ...]`: one node in this process (default: the checkout's params)."""
 import argparse
 import importlib
 
@@ -19,4 +19,4 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
-COMMAND = Command("node", "Run one vtap node (sim or tapper) in the foreground.", add_arguments, run)
+COMMAND = Command("node", "Run one vtap node (sim, tapper or recorder) in the foreground.", add_arguments, run)

@@ -3,6 +3,11 @@
 load scenario -> pour (the bulk reading) -> RunTaps with the scenario's program (a progress bar of taps and
 density) -> report JSON + readable summary in --out (default runs/<name>-<time>/). Starts the node set itself
 (supervised, separate processes) unless it is already running (or --no-start).
+
+Records by default: the recorder of the node set writes the bag <out>/<run id>/ (rosbag2 layout, MCAP; run id =
+the name of the output directory) from the loaded scenario to the end of the tap program, with the normalised
+scenario, its file, the engine version, the nodes' parameters and the final TapReport in it. --no-record turns it
+off.
 """
 from __future__ import annotations
 
@@ -23,6 +28,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--out", default=None, help="report directory (default runs/<name>-<yyyymmdd-hhmmss>)")
     parser.add_argument("--no-start", action="store_true", help="use a running node set, never start one")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
+    parser.add_argument("--no-record", action="store_true", help="do not record the run into a bag")
 
 
 def _goal_from_scenario(scenario) -> Any:
@@ -88,6 +94,35 @@ def summary_text(d: Dict[str, Any]) -> str:
     return "\n".join(lines) + "\n"
 
 
+def _start_recording(client, args, out: pathlib.Path, loaded, scenario) -> bool:
+    """Ask the node set's recorder for the bag <out>/<run id>; False (with a note) when there is none."""
+    if not client.recorder_present(timeout_s=10.0):
+        print("vtap run: no recorder in the running node set (vtap up --no-record?): not recording",
+              file=sys.stderr, flush=True)
+        return False
+    path = pathlib.Path(args.scenario).resolve()
+    started = client.start_recording(bag_name=out.name, output_dir=str(out.resolve()),
+                                     scenario_yaml=loaded.normalised_yaml, scenario_path=str(path),
+                                     metadata={"run_id": out.name, "scenario": scenario.name,
+                                               "command": " ".join(sys.argv), "output_dir": str(out.resolve())})
+    if not started.success:
+        raise ClientErrorForRecording(f"recorder refused the bag: {started.message}")
+    print(f"vtap run: recording into {started.bag_path}", flush=True)
+    return True
+
+
+def _stop_recording(client) -> None:
+    try:
+        stopped = client.stop_recording()
+        print(f"vtap run: recorder: {stopped.message}", flush=True)
+    except Exception as exc:  # noqa: BLE001 -- the report is written already; say what happened to the bag
+        print(f"vtap run: stopping the recorder failed: {exc}", file=sys.stderr, flush=True)
+
+
+class ClientErrorForRecording(RuntimeError):
+    """The recorder refused to start the run's bag."""
+
+
 def run(args: argparse.Namespace) -> int:
     import vtap_scenario
     from tqdm import tqdm
@@ -105,13 +140,15 @@ def run(args: argparse.Namespace) -> int:
     started = time.monotonic()
     nodes = None
     client = None
+    recording = False
     try:
         client = ExperimentClient()
         if not client.nodes_present(timeout_s=2.0):
             if args.no_start:
                 print("vtap run: no node set is running (start one with `vtap up`)", file=sys.stderr)
                 return 1
-            nodes = NodeSet(["sim", "tapper"], log_dir=out / "logs").start()
+            names = ["sim", "tapper"] + ([] if args.no_record else ["recorder"])
+            nodes = NodeSet(names, log_dir=out / "logs").start()
             client._check = nodes.check
             print(f"vtap run: started the node set (logs in {out / 'logs'})", flush=True)
         client.wait_for_nodes(timeout_s=60.0)
@@ -120,6 +157,8 @@ def run(args: argparse.Namespace) -> int:
             print(f"vtap run: scenario rejected: {loaded.message}", file=sys.stderr)
             return 1
         print(f"vtap run: {loaded.message}", flush=True)
+        if not args.no_record:
+            recording = _start_recording(client, args, out, loaded, scenario)
         print("vtap run: pouring ...", flush=True)
         status, poured = client.pour()
         print(f"vtap run: pour: {poured.message}; bulk density {poured.bulk_density_kgpm3 / 1000:.4f} g/mL, "
@@ -140,6 +179,8 @@ def run(args: argparse.Namespace) -> int:
             print(f"vtap run: tap program failed: {tapped.message}", file=sys.stderr)
             return 1
         report = report_dict(scenario, loaded, poured, tapped, time.monotonic() - started)
+        if recording:
+            report["bag"] = str((out / out.name).resolve())
         out.mkdir(parents=True, exist_ok=True)
         (out / "report.json").write_text(json.dumps(report, indent=2) + "\n", encoding="utf-8")
         text = summary_text(report)
@@ -149,11 +190,13 @@ def run(args: argparse.Namespace) -> int:
     except NodeExited as exc:
         print(f"vtap run: {exc}", file=sys.stderr)
         return 1
-    except ClientError as exc:
+    except (ClientError, ClientErrorForRecording) as exc:
         print(f"vtap run: {exc}", file=sys.stderr)
         return 1
     finally:
         if client is not None:
+            if recording:
+                _stop_recording(client)
             client.close()
         if nodes is not None:
             nodes.stop()

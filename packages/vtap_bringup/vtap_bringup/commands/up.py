@@ -1,4 +1,7 @@
-"""`vtap up [scenario]`: start the node set (sim and tapper) as separate, supervised processes.
+"""`vtap up [scenario]`: start the node set (sim, tapper, recorder) as separate, supervised processes.
+
+The recorder idles until a run starts a bag (`vtap run --no-start`, or a vtap/recorder/start call); `--no-record`
+leaves it out.
 
 A node that exits (a crash, a kill) is reported with its pid and how it ended; the others are then stopped and
 `vtap up` exits with 1. Ctrl-C (or SIGTERM) stops them all and exits with 0.
@@ -14,10 +17,12 @@ from vtap_bringup.supervisor import NodeExited, NodeSet
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("scenario", nargs="?", default=None, help="scenario YAML the simulation loads at start")
+    parser.add_argument("--no-record", action="store_true", help="do not start the recorder node")
 
 
 def run(args: argparse.Namespace) -> int:
-    nodes = NodeSet(["sim", "tapper"], scenario=args.scenario).start()
+    names = ["sim", "tapper"] + ([] if args.no_record else ["recorder"])
+    nodes = NodeSet(names, scenario=args.scenario).start()
     stopping = []
     signal.signal(signal.SIGTERM, lambda *_: stopping.append(True))
     pids = ", ".join(f"{n.name} (pid {n.proc.pid})" for n in nodes.nodes)
@@ -37,4 +42,5 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
-COMMAND = Command("up", "Start the node set (simulation and tapper) as supervised processes.", add_arguments, run)
+COMMAND = Command("up", "Start the node set (simulation, tapper, recorder) as supervised processes.", add_arguments,
+                  run)
