@@ -111,8 +111,9 @@ def type_hash(type_name: str) -> str:
 def _field_type_text(field_type: dict) -> str:
     type_id = int(field_type["type_id"])
     base, group = type_id % 48, type_id // 48
-    if base == 1:
-        element = field_type["nested_type_name"]
+    if base == 1:  # .msg syntax names nested types pkg/Type (parsers resolve pkg/Type against the MSG: headers)
+        nested = field_type["nested_type_name"].split("/")
+        element = f"{nested[0]}/{nested[-1]}"
     elif base in _PRIMITIVES:
         element = _PRIMITIVES[base]
         if base in (21, 22) and field_type.get("string_capacity"):
@@ -155,6 +156,14 @@ def _dependencies(type_name: str) -> List[str]:
     return deps
 
 
+def _header_name(type_name: str) -> str:
+    """The name after `MSG:`: pkg/msg/Type; a type derived from an action or service (no .msg of its own) as
+    pkg/Type, the same name its users' fields give it, because readers (rosbags, mcap_ros2) resolve `pkg/Type` in a
+    field as `pkg/msg/Type` and would not find `pkg/action/Type`."""
+    package, kind, name = type_name.split("/")
+    return type_name if kind == "msg" else f"{package}/{name}"
+
+
 @functools.lru_cache(maxsize=None)
 def full_definition(type_name: str) -> TypeDefinition:
     """The type's ros2msg schema as rosbag2 stores it: own text, then each dependency (depth first, once)."""
@@ -168,7 +177,7 @@ def full_definition(type_name: str) -> TypeDefinition:
                 continue
             seen.add(dep)
             text = own_text(dep)
-            parts.append(f"\n{SEPARATOR}\nMSG: {dep}\n{text}")
+            parts.append(f"\n{SEPARATOR}\nMSG: {_header_name(dep)}\n{text}")
             visit(dep)
 
     visit(root)
