@@ -21,9 +21,9 @@ VTAP = pathlib.Path(sys.prefix) / "bin" / "vtap"
 SUCCEEDED = 4
 
 
-def vtap_run(scenario: str, out: pathlib.Path, timeout_s: float) -> subprocess.CompletedProcess:
-    return subprocess.run([str(VTAP), "run", scenario, "--out", str(out), "--quiet"], cwd=REPO, capture_output=True,
-                          text=True, timeout=timeout_s)
+def vtap_run(scenario: str, out: pathlib.Path, timeout_s: float, *extra: str) -> subprocess.CompletedProcess:
+    return subprocess.run([str(VTAP), "run", scenario, "--out", str(out), "--quiet", *extra], cwd=REPO,
+                          capture_output=True, text=True, timeout=timeout_s)
 
 
 def check_report(out: pathlib.Path, name: str) -> dict:
@@ -42,11 +42,14 @@ def check_report(out: pathlib.Path, name: str) -> dict:
 
 
 def test_vtap_run_does_the_whole_test_through_ros_and_writes_the_report(tmp_path):
-    out = vtap_run("scenarios/tiny.yaml", tmp_path / "run", timeout_s=600)
+    # (recording is tested in test_recorder.py; here it is switched off, which is tested too)
+    out = vtap_run("scenarios/tiny.yaml", tmp_path / "run", 600, "--no-record")
     assert out.returncode == 0, out.stdout[-3000:] + out.stderr[-3000:]
     report = check_report(tmp_path / "run", "tiny")
     assert report["pour"]["particle_count"] == 120
     assert "Hausner ratio" in out.stdout
+    assert "bag" not in report and not (tmp_path / "run" / "run").exists()
+    assert not (tmp_path / "run" / "logs" / "recorder.log").exists()
 
 
 def test_vtap_up_reports_a_killed_node():
