@@ -46,7 +46,9 @@ from vtap_recorder.ros_util import (bool_param, float_param, int_param, message_
 DEFAULT_INCLUDE = ["/clock", "/diagnostics", "/rosout", "/vtap/.*"]
 TAP_REPORT_TOPIC = "/vtap/tap_report"
 BAG_NAME = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_.\-]{0,199}")
-PARAMETER_FETCH_TIMEOUT_S = 15.0
+PARAMETER_FETCH_TIMEOUT_S = 20.0
+PARAMETER_SETTLE_S = 0.5   # a service seen is not yet one that sees us: wait before the first request
+PARAMETER_RETRY_S = 2.0    # a request answered into the void (discovery still settling) is sent again
 
 
 @dataclass
@@ -56,6 +58,9 @@ class _ParameterFetch:
     list_client: object = None
     get_client: object = None
     stage: str = "wait"             # wait -> listing -> getting -> done
+    ready_since: float = 0.0        # both services seen on the graph since (monotonic)
+    sent_at: float = 0.0            # the request in flight was sent at (monotonic)
+    names: Optional[List[str]] = None
 
 
 class RecorderNode(Node):
@@ -130,7 +135,11 @@ class RecorderNode(Node):
 
     def _discover(self) -> None:
         """Subscribe to every wanted topic that has a publisher now; fetch pending node parameters."""
-        for topic, types in self.get_topic_names_and_types():
+        try:
+            topics = self.get_topic_names_and_types()
+        except Exception:  # noqa: BLE001 -- the context is going down (Ctrl-C); nothing to discover any more
+            return
+        for topic, types in topics:
             if topic in self._raw_subs or not self._wanted(topic):
                 continue
             publishers = self.get_publishers_info_by_topic(topic)
@@ -338,20 +347,40 @@ class RecorderNode(Node):
                                                            callback_group=self._service_group)
                     fetch.get_client = self.create_client(GetParameters, f"{fetch.node}/get_parameters",
                                                           callback_group=self._service_group)
-                if fetch.list_client.service_is_ready() and fetch.get_client.service_is_ready():
-                    fetch.stage = "listing"
-                    future = fetch.list_client.call_async(ListParameters.Request())
-                    future.add_done_callback(lambda f, fe=fetch: self._on_listed(fe, f))
+                if not (fetch.list_client.service_is_ready() and fetch.get_client.service_is_ready()):
+                    fetch.ready_since = 0.0
+                    continue
+                fetch.ready_since = fetch.ready_since or time.monotonic()
+                if time.monotonic() - fetch.ready_since >= PARAMETER_SETTLE_S:
+                    self._send_list(fetch)
+            elif time.monotonic() - fetch.sent_at > PARAMETER_RETRY_S:
+                if fetch.stage == "listing":
+                    self._send_list(fetch)
+                else:
+                    self._send_get(fetch)
+
+    def _send_list(self, fetch: _ParameterFetch) -> None:
+        fetch.stage, fetch.sent_at = "listing", time.monotonic()
+        future = fetch.list_client.call_async(ListParameters.Request())
+        future.add_done_callback(lambda f: self._on_listed(fetch, f))
+
+    def _send_get(self, fetch: _ParameterFetch) -> None:
+        fetch.stage, fetch.sent_at = "getting", time.monotonic()
+        future = fetch.get_client.call_async(GetParameters.Request(names=fetch.names))
+        future.add_done_callback(lambda f: self._on_got(fetch, f))
 
     def _on_listed(self, fetch: _ParameterFetch, future) -> None:
-        names = list(future.result().result.names) if future.result() else []
-        fetch.stage = "getting"
-        future = fetch.get_client.call_async(GetParameters.Request(names=names))
-        future.add_done_callback(lambda f: self._on_got(fetch, names, f))
+        if fetch.stage != "listing" or future.result() is None:
+            return  # an answer to a request already sent again, or none
+        fetch.names = list(future.result().result.names)
+        self._send_get(fetch)
 
-    def _on_got(self, fetch: _ParameterFetch, names: List[str], future) -> None:
+    def _on_got(self, fetch: _ParameterFetch, future) -> None:
+        if fetch.stage != "getting" or future.result() is None:
+            return
         fetch.stage = "done"
-        values = future.result().values if future.result() else []
+        names = fetch.names or []
+        values = future.result().values
         data = {n: _yaml_value(parameter_value_to_python(v)) for n, v in zip(names, values, strict=False)}
         with self._lock:
             if self._writer is not None:
