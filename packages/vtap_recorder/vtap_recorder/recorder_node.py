@@ -112,6 +112,7 @@ class RecorderNode(Node):
         self._warned: set = set()
         self._received = 0
         self._fetches: List[_ParameterFetch] = []
+        self._fetch_window_end = 0.0
 
         self._data_group = MutuallyExclusiveCallbackGroup()      # subscriptions, discovery, flush
         self._service_group = MutuallyExclusiveCallbackGroup()   # start/stop/split, parameter clients
@@ -325,16 +326,24 @@ class RecorderNode(Node):
 
     # ---- parameters of the other vtap nodes --------------------------------------------------------------------
     def _queue_parameter_fetches(self) -> None:
-        me = self.get_fully_qualified_name()
-        deadline = time.monotonic() + PARAMETER_FETCH_TIMEOUT_S
+        """Fetch the parameters of every vtap node seen within PARAMETER_FETCH_TIMEOUT_S of the bag's start (a node
+        this recorder has not discovered yet, on a loaded machine, is picked up when it appears)."""
+        self._fetch_window_end = time.monotonic() + PARAMETER_FETCH_TIMEOUT_S
         self._fetches = []
+        self._scan_vtap_nodes()
+
+    def _scan_vtap_nodes(self) -> None:
+        me = self.get_fully_qualified_name()
+        known = {f.node for f in self._fetches}
         for name, ns in self.get_node_names_and_namespaces():
             fqn = (ns.rstrip("/") + "/" + name) if ns != "/" else "/" + name
-            if name.startswith("vtap_") and fqn != me and name != "vtap_run":
-                self._fetches.append(_ParameterFetch(node=fqn, deadline=deadline))
+            if name.startswith("vtap_") and fqn not in known and fqn != me and name != "vtap_run":
+                self._fetches.append(_ParameterFetch(node=fqn, deadline=self._fetch_window_end))
 
     def _fetch_parameters(self) -> None:
-        for fetch in self._fetches:
+        if time.monotonic() < self._fetch_window_end:
+            self._scan_vtap_nodes()
+        for fetch in list(self._fetches):
             if fetch.stage == "done":
                 continue
             if time.monotonic() > fetch.deadline:
