@@ -452,3 +452,24 @@ def test_vtap_run_records_the_experiment_into_the_run_directory(tmp_path):
             n += 1
     assert n == info.message_count
     assert os.path.isdir(out / "logs")
+
+    # The recorder's own bag through the replay tools (the other readers above are independent; these are ours):
+    # the tap curve read back from the bag is the run's, and the rerun recording holds the grains.
+    from vtap_report.run_data import load_run
+
+    from_bag = load_run(bag)
+    assert list(from_bag.taps) == taps
+    assert list(from_bag.density_kgpm3) == pytest.approx(report["taps"]["apparent_density_kgpm3"], rel=1e-12)
+    assert from_bag.tap_report and not from_bag.tap_report_computed  # the recorded TapReport, not a recomputation
+    rendered = subprocess.run([str(VTAP), "report", str(bag), "-o", str(tmp_path / "bag-report")], cwd=REPO,
+                              capture_output=True, text=True, timeout=300)
+    assert rendered.returncode == 0, rendered.stdout[-2000:] + rendered.stderr[-2000:]
+    assert (tmp_path / "bag-report" / "tap_curve.png").read_bytes()[:4] == b"\x89PNG"
+    rrd = tmp_path / "tiny.rrd"
+    converted = subprocess.run([str(VTAP), "rerun", str(bag), "-o", str(rrd)], cwd=REPO, capture_output=True,
+                               text=True, timeout=300)
+    assert converted.returncode == 0, converted.stdout[-2000:] + converted.stderr[-2000:]
+    import rerun as rr
+
+    entities = {chunk.entity_path for chunk in rr.chunk.RrdReader(rrd).stream().collect().stream()}
+    assert {"/world/particles", "/world/container/outline", "/tap_curve/apparent_density_kgpm3"} <= entities

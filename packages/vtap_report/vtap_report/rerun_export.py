@@ -40,6 +40,7 @@ T_CLOUD = "sensor_msgs/msg/PointCloud2"
 T_METRICS = "vtap_interfaces/msg/PackingMetrics"
 T_POSE = "geometry_msgs/msg/PoseStamped"
 T_CLOCK = "rosgraph_msgs/msg/Clock"
+T_PLATE = "vtap_interfaces/msg/PlateTrajectory"
 
 METRIC_FIELDS = {  # field -> legend label with unit
     "bulk_packing_fraction": "bulk packing fraction [1]",

@@ -31,7 +31,11 @@ def _stamp(msg) -> float:
 class CaptureState:
     """The capture's bookkeeping, fed with messages (no ROS: tests call it directly). Callbacks of different topics
     may arrive out of order, so "before the container first moves" is decided on the messages' sim-time stamps:
-    t_move = the earliest stamp of a pose off its rest level or of a reading with tap_index >= 1."""
+    t_move = the earliest stamp of a pose off its rest level or of a reading with tap_index >= 1.
+
+    When the tapper's PlateTrajectory commands are seen too, a reading is exact: the simulation stamps the
+    PackingMetrics of a commanded reading with the commanded time (vtap_sim README, rule 4), so tap k's reading is
+    the message with tap_index k stamped at the commanded reading_t_s; the rules above are the fallback."""
 
     def __init__(self) -> None:
         self._lock = threading.Lock()
@@ -43,12 +47,22 @@ class CaptureState:
         self._before_stamp = -math.inf
         self._after: Optional[dict] = None
         self._after_stamp = -math.inf
+        self._commanded: Dict[int, float] = {}   # tap index -> commanded reading time [s] (latest program)
+        self._exact: Dict[int, dict] = {}
 
     def on_pose(self, msg) -> None:
         with self._lock:
             self._container_z = float(msg.pose.position.z)
             if abs(self._container_z) > 1e-9:
                 self._t_move = min(self._t_move, _stamp(msg))
+
+    def on_plate_trajectory(self, msg) -> None:
+        with self._lock:
+            if int(msg.chunk_index) == 0:  # a new program: its readings replace an earlier one's
+                self._commanded.clear()
+                self._exact.clear()
+            for k, t in zip(msg.reading_tap_index, msg.reading_t_s, strict=True):
+                self._commanded[int(k)] = float(t)
 
     def on_metrics(self, msg) -> None:
         k, t = int(msg.tap_index), _stamp(msg)
@@ -59,6 +73,9 @@ class CaptureState:
                    "layer_edges_m": [float(v) for v in msg.layer_edges_m],
                    "layer_packing_fraction": [float(v) for v in msg.layer_packing_fraction]}
         with self._lock:
+            commanded = self._commanded.get(k)
+            if commanded is not None and abs(t - commanded) < 1e-9:  # stamps are integer nanoseconds
+                self._exact[k] = reading
             if k >= 1:
                 self._t_move = min(self._t_move, t)
                 self._readings.setdefault(k, reading)
@@ -70,8 +87,9 @@ class CaptureState:
         """The reading of every tap in order (tap 0: the last tap-0 message stamped before the container moved)."""
         with self._lock:
             tap0 = [r for r in self._tap0 if r["sim_time_s"] <= self._t_move]
-            first = [max(tap0, key=lambda r: r["sim_time_s"])] if tap0 else []
-            return first + [self._readings[k] for k in sorted(self._readings)]
+            first = {0: max(tap0, key=lambda r: r["sim_time_s"])} if tap0 else {}
+            chosen = {**first, **self._readings, **self._exact}
+            return [chosen[k] for k in sorted(chosen)]
 
     def on_cloud(self, msg) -> None:
         from vtap_report.pointcloud import decode_point_cloud
@@ -103,7 +121,7 @@ class RunCapture(CaptureState):
         from geometry_msgs.msg import PoseStamped
         from rclpy.qos import QoSProfile, ReliabilityPolicy
         from sensor_msgs.msg import PointCloud2
-        from vtap_interfaces.msg import PackingMetrics
+        from vtap_interfaces.msg import PackingMetrics, PlateTrajectory
 
         super().__init__()
         ns = namespace.rstrip("/")
@@ -111,7 +129,9 @@ class RunCapture(CaptureState):
         best_effort = QoSProfile(depth=2, reliability=ReliabilityPolicy.BEST_EFFORT)  # a lost frame does no harm
         self._subs = [node.create_subscription(PackingMetrics, f"{ns}/packing_metrics", self.on_metrics, reliable),
                       node.create_subscription(PointCloud2, f"{ns}/particles", self.on_cloud, best_effort),
-                      node.create_subscription(PoseStamped, f"{ns}/container_pose", self.on_pose, reliable)]
+                      node.create_subscription(PoseStamped, f"{ns}/container_pose", self.on_pose, reliable),
+                      node.create_subscription(PlateTrajectory, f"{ns}/plate_trajectory", self.on_plate_trajectory,
+                                               reliable)]
 
 
 def provenance() -> Dict[str, Any]:

@@ -239,7 +239,7 @@ def _tap_report_topic(bag, topics: Dict[str, str]) -> Dict[str, Any]:
 
 def load_bag(bag_path: pathlib.Path) -> RunData:
     from vtap_report.bag_reader import Bag
-    from vtap_report.rerun_export import T_CLOUD, T_METRICS, T_POSE
+    from vtap_report.rerun_export import T_CLOUD, T_METRICS, T_PLATE, T_POSE
     from vtap_report.run_capture import CaptureState
     from vtap_report.scenario_info import find_scenario
 
@@ -251,9 +251,11 @@ def load_bag(bag_path: pathlib.Path) -> RunData:
                            f"{', '.join(sorted(topics)) or 'none'})")
     clouds = [t for t, ty in topics.items() if ty == T_CLOUD]
     poses = [t for t, ty in topics.items() if ty == T_POSE and "container" in t]
+    plate = [t for t, ty in topics.items() if ty == T_PLATE]
     capture = CaptureState()   # the same rules as `vtap run` live: readings, grains before/after
-    handlers = {T_POSE: capture.on_pose, T_METRICS: capture.on_metrics, T_CLOUD: capture.on_cloud}
-    for m in bag.messages(set(metrics_topics) | set(clouds) | set(poses)):
+    handlers = {T_POSE: capture.on_pose, T_METRICS: capture.on_metrics, T_CLOUD: capture.on_cloud,
+                T_PLATE: capture.on_plate_trajectory}
+    for m in bag.messages(set(metrics_topics) | set(clouds) | set(poses) | set(plate)):
         handlers[m.type_name](m.message)
     readings = capture.readings()
     if not readings:
