@@ -88,6 +88,9 @@ def pour(kind: str, n: int, path: Path, budget_s: float, threads: int, save_ever
             z0 += height
         w.add_spheres(np.concatenate(parts), radii, material=m)
         w.dt_s = w.critical_dt_s()
+        # The top of a 1e5-grain column falls ~0.1 m and lands at ~1.4 m/s: at E = 5e6 Pa a 2 mm grain then
+        # overlaps ~0.12 r for a moment (the 1e5 pour stopped at the default 0.1 r guard at t = 0.13 s).
+        w.max_overlap_ratio = 0.25
         if kind == "trimodal":
             # A 21 mm grain landing on a 0.6 mm fine can squeeze it past the default guard (0.1 r) for a moment
             # (m* ~ the fine's mass, but the big grain keeps pushing). The benchmark is about cost; the largest
