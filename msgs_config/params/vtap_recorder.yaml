@@ -17,4 +17,5 @@ vtap_recorder:
     compression: zstd              # zstd | lz4 | none
     discovery_period_s: 0.2        # graph polling for new topics [0.02, 10]
     queue_depth: 1000              # history depth of each subscription [1, 100000]
-    stop_drain_s: 0.3              # on stop, messages in flight are still taken for this long [0, 5]
+    stop_drain_s: 0.3              # on stop, messages in flight are taken until none came for this long [0, 5]
+    stop_drain_max_s: 10.0         # ... but the bag is closed after this long at the latest [0, 600]

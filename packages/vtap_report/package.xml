@@ -8,6 +8,7 @@
   <license>Apache-2.0</license>
 
   <exec_depend>vtap_tapper</exec_depend>
+  <exec_depend>vtap_recorder</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-scipy</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>

@@ -9,7 +9,8 @@ Topics (each message carries its index, so a reader can check order and complete
   /diagnostics            diagnostic_msgs/DiagnosticArray  reliable, every 10th round (status[0].message = str(i))
   /vtap/tap_report        vtap_interfaces/TapReport        reliable, transient_local, depth 1: once, at the end
   /clock                  rosgraph_msgs/Clock              best effort (not counted: may drop by contract)
-It waits until every reliable publisher has a subscriber (up to --wait-subscribers s), publishes COUNT rounds at
+It waits until every reliable publisher has a subscriber (up to --wait-subscribers s, else exits 3 without
+publishing), publishes COUNT rounds at
 RATE_HZ, prints one line `published topic=count ...` and keeps running (transient_local) until terminated.
 """
 import argparse
@@ -34,7 +35,8 @@ def main() -> int:
     parser = argparse.ArgumentParser()
     parser.add_argument("count", type=int)
     parser.add_argument("rate_hz", type=float)
-    parser.add_argument("--wait-subscribers", type=float, default=20.0)
+    # generous: a recorder starting cold on a loaded 2-core machine took more than 20 s to subscribe
+    parser.add_argument("--wait-subscribers", type=float, default=120.0)
     args = parser.parse_args()
     rclpy.init()
     node = Node("known_count_publisher")
@@ -57,6 +59,11 @@ def main() -> int:
     deadline = time.monotonic() + args.wait_subscribers
     while time.monotonic() < deadline and not all(p.get_subscription_count() > 0 for p in pubs.values()):
         executor.spin_once(timeout_sec=0.05)
+    if not all(p.get_subscription_count() > 0 for p in pubs.values()):
+        missing = [t for t, p in pubs.items() if p.get_subscription_count() == 0]
+        print(f"no subscriber after {args.wait_subscribers} s on {', '.join(missing)}: nothing published",
+              file=sys.stderr, flush=True)
+        return 3  # publishing into the void would make the counts meaningless
     time.sleep(0.5)  # matched here; let the other side finish matching too
     counts = {topic: 0 for topic in pubs}
     fields = [PointField(name=n, offset=4 * k, datatype=PointField.FLOAT32, count=1)

@@ -68,10 +68,18 @@ def bag_files(path: pathlib.Path) -> List[pathlib.Path]:
     """The MCAP files of a bag directory (metadata.yaml's order, else by split index) or the file itself."""
     path = pathlib.Path(path)
     if path.is_file():
+        if path.suffix != ".mcap":
+            raise BagError(f"{path}: not an .mcap file nor a bag directory")
         return [path]
     if not path.is_dir():
         raise BagError(f"{path}: no such bag (a directory with metadata.yaml and .mcap files, or an .mcap file)")
-    meta = read_metadata_yaml(path)
+    try:
+        meta = read_metadata_yaml(path)
+    except yaml.YAMLError as exc:
+        raise BagError(f"{path / 'metadata.yaml'}: not valid YAML ({exc})") from exc
+    storage = (meta or {}).get("storage_identifier", "mcap")
+    if storage != "mcap":
+        raise BagError(f"{path / 'metadata.yaml'}: storage_identifier is {storage!r}; only 'mcap' bags are read")
     if meta and meta.get("relative_file_paths"):
         files = [path / p for p in meta["relative_file_paths"]]
         if all(f.is_file() for f in files):

@@ -95,7 +95,10 @@ class RecorderNode(Node):
             "history depth of each subscription (a reader keeping fewer could drop samples under load)",
             1, 100000, read_only=True))
         self.declare_parameter("stop_drain_s", 0.3, float_param(
-            "on stop, messages still in flight are taken for this long before the bag is closed", 0.0, 5.0))
+            "on stop, messages still in flight are taken until none arrived for this long, then the bag is closed",
+            0.0, 5.0))
+        self.declare_parameter("stop_drain_max_s", 10.0, float_param(
+            "on stop, the bag is closed after this long even if messages keep arriving", 0.0, 600.0))
 
         compression = self.get_parameter("compression").value
         if compression not in COMPRESSIONS:
@@ -309,7 +312,19 @@ class RecorderNode(Node):
         return response
 
     def _on_stop(self, _request, response: Trigger.Response):
-        time.sleep(self.get_parameter("stop_drain_s").value)  # the data group keeps taking messages meanwhile
+        # The data group keeps taking messages meanwhile. A recorder that fell behind (a burst, a loaded machine)
+        # still has the publishers' last messages queued in its subscriptions: wait until the topics go quiet.
+        quiet_s = self.get_parameter("stop_drain_s").value
+        deadline = time.monotonic() + self.get_parameter("stop_drain_max_s").value
+        last, since = -1, time.monotonic()
+        while time.monotonic() < deadline:
+            with self._lock:
+                received = self._received
+            if received != last:
+                last, since = received, time.monotonic()
+            elif time.monotonic() - since >= quiet_s:
+                break
+            time.sleep(0.02)
         text = self.stop()
         response.success = bool(text)
         response.message = f"closed {text}" if text else "not recording"

@@ -18,7 +18,6 @@ import pathlib
 from dataclasses import dataclass
 from typing import Any, Dict, Iterable, Iterator, List, Optional, Union
 
-import yaml
 
 
 class BagError(ValueError):
@@ -35,29 +34,14 @@ class BagMessage:
 
 
 def _mcap_files(path: pathlib.Path) -> List[pathlib.Path]:
-    if path.is_file():
-        if path.suffix != ".mcap":
-            raise BagError(f"{path}: not an .mcap file nor a bag directory")
-        return [path]
-    if not path.is_dir():
-        raise BagError(f"{path}: no such bag (a rosbag2 directory or an .mcap file)")
-    meta = path / "metadata.yaml"
-    if meta.is_file():
-        try:
-            info = (yaml.safe_load(meta.read_text(encoding="utf-8")) or {}).get("rosbag2_bagfile_information", {})
-        except yaml.YAMLError as exc:
-            raise BagError(f"{meta}: not valid YAML ({exc})") from exc
-        storage = info.get("storage_identifier", "mcap")
-        if storage != "mcap":
-            raise BagError(f"{meta}: storage_identifier is {storage!r}; only 'mcap' bags are read")
-        listed = [path / p for p in info.get("relative_file_paths", [])]
-        existing = [p for p in listed if p.is_file()]
-        if existing:
-            return existing
-    files = sorted(path.glob("*.mcap"))
-    if not files:
-        raise BagError(f"{path}: no .mcap file in the bag directory")
-    return files
+    """The bag's files, listed as the recorder lists them (metadata.yaml's order, else by split index)."""
+    from vtap_recorder.bag_reader import BagError as ListingError
+    from vtap_recorder.bag_reader import bag_files
+
+    try:
+        return bag_files(path)
+    except ListingError as exc:
+        raise BagError(str(exc)) from None
 
 
 class Bag:
