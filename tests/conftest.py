@@ -88,3 +88,24 @@ def run_peer():
         for stream in (proc.stdout, proc.stderr):
             if stream is not None:
                 stream.close()
+
+
+@pytest.fixture(scope="module")
+def lab(tmp_path_factory):
+    """The node set (sim + tapper processes, supervised) and a client node of the test's own; `lab.nodes` is the
+    NodeSet (to kill or inspect a node)."""
+    from vtap_bringup.experiment_client import ExperimentClient
+    from vtap_bringup.supervisor import NodeSet
+
+    logs = tmp_path_factory.mktemp("node_logs")
+    nodes = NodeSet(["sim", "tapper"], log_dir=logs).start()
+    client = None
+    try:
+        client = ExperimentClient(check=nodes.check)
+        client.wait_for_nodes(timeout_s=60.0)
+        client.nodes = nodes
+        yield client
+    finally:
+        if client is not None:
+            client.close()
+        nodes.stop()

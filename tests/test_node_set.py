@@ -12,28 +12,10 @@ from rclpy.qos import QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import PointCloud2
 from vtap_interfaces.action import RunTaps
 
-from vtap_bringup.experiment_client import ExperimentClient
-from vtap_bringup.supervisor import NodeSet
 
 REPO = pathlib.Path(__file__).resolve().parent.parent
 TINY = REPO / "scenarios" / "tiny.yaml"
 SUCCEEDED, CANCELED, ABORTED = 4, 5, 6
-
-
-@pytest.fixture(scope="module")
-def lab(tmp_path_factory):
-    """The node set (sim + tapper processes) and a client node; the tiny scenario loaded and poured."""
-    logs = tmp_path_factory.mktemp("node_logs")
-    nodes = NodeSet(["sim", "tapper"], log_dir=logs).start()
-    client = None
-    try:
-        client = ExperimentClient(check=nodes.check)
-        client.wait_for_nodes(timeout_s=60.0)
-        yield client
-    finally:
-        if client is not None:
-            client.close()
-        nodes.stop()
 
 
 def tiny_goal(**fields):

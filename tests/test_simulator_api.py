@@ -9,13 +9,11 @@ import sys
 import threading
 import time
 
-import pytest
 from simulation_interfaces.msg import Result, SimulationState, SimulatorFeatures
 from simulation_interfaces.srv import GetSimulationState, ResetSimulation, SetSimulationState, StepSimulation
 from vtap_interfaces.action import RunTaps
 
 from vtap_bringup.experiment_client import ExperimentClient
-from vtap_bringup.supervisor import NodeSet
 
 REPO = pathlib.Path(__file__).resolve().parent.parent
 TINY = REPO / "scenarios" / "tiny.yaml"
@@ -24,22 +22,6 @@ OK, UNSUPPORTED, INCORRECT_STATE, FAILED = (Result.RESULT_OK, Result.RESULT_FEAT
                                             Result.RESULT_INCORRECT_STATE, Result.RESULT_OPERATION_FAILED)
 S = SimulationState
 R = SetSimulationState.Response
-
-
-@pytest.fixture(scope="module")
-def lab(tmp_path_factory):
-    logs = tmp_path_factory.mktemp("node_logs")
-    nodes = NodeSet(["sim", "tapper"], log_dir=logs).start()
-    client = None
-    try:
-        client = ExperimentClient(check=nodes.check)
-        client.wait_for_nodes(timeout_s=60.0)
-        client.nodes = nodes
-        yield client
-    finally:
-        if client is not None:
-            client.close()
-        nodes.stop()
 
 
 def call(lab, srv_type, name, request):
