@@ -409,11 +409,10 @@ def test_sigkill_mid_run_then_repair_recovers_every_chunk_but_the_last(tmp_path)
         assert sum(1 for _ in reader.messages()) == len(messages)
 
 
-@pytest.mark.slow  # fails today: a known defect of issue 5, run with `make test-all`
 def test_a_long_burst_is_recorded_without_gaps(tmp_path, ros):
-    """2000 rounds at 150 Hz (~540 messages/s for 13 s): every PackingMetrics should be in the bag. Known defect:
-    the recorder falls behind and the publishers' keep-last histories overwrite samples — 449 of 2000 lost with
-    64 KiB chunks, 421 of 2000 with the default 1 MiB chunks in a fresh clone (one work-tree run lost none)."""
+    """2000 rounds at 150 Hz (~540 messages/s for 13 s): every PackingMetrics is in the bag, in order. With a
+    multi-threaded executor the recorder fell behind on a loaded machine and the publishers' keep-last (depth 100)
+    histories moved on: 421-449 of 2000 were lost in fresh-clone runs, 894 under 8 busy loops."""
     from std_srvs.srv import Trigger
 
     from vtap_recorder import bag_reader

@@ -33,6 +33,15 @@ MATERIAL = dict(density_kgpm3=2500.0, youngs_modulus_pa=5e6, poisson_ratio=0.3, 
 YOUNGS_MODULUS_PA = {"mono": 5e6, "trimodal": 2e7}
 # Random sequential addition reaches ~0.3 quickly (it jams near 0.38 for equal spheres).
 INSERTION_PACKING_FRACTION = 0.3
+# A falling 1e5 column rebuilds the triangulation every few steps at the default displacement budget (0.1 r), and
+# each rebuild costs ~0.5 s: the pour is rebuild-bound. For EQUAL spheres a larger budget is provably safe: a pair
+# closer than sqrt(2) x (the smallest distance between any two centres) is always a Delaunay (Gabriel) edge, because
+# no third centre fits in the ball on its diameter. With overlaps <= delta, centres are >= 2r - delta apart, and a
+# pair that can touch before the next build was < 2r + 2b apart at the build; so b < (sqrt(2)(2 - delta/r) - 2) r / 2
+# = 0.273 r for delta = 0.2 r. Mixed sizes have no such bound (the trimodal pour keeps the engine's default).
+MONO_POUR_MAX_OVERLAP_RATIO = 0.2
+MONO_POUR_REBUILD_FRACTION = 0.27
+ENGINE_DEFAULT_REBUILD_FRACTION = 0.1
 
 
 def rss_bytes() -> int:
@@ -89,13 +98,16 @@ def pour(kind: str, n: int, path: Path, budget_s: float, threads: int, save_ever
         w.add_spheres(np.concatenate(parts), radii, material=m)
         w.dt_s = w.critical_dt_s()
         # The top of a 1e5-grain column falls ~0.1 m and lands at ~1.4 m/s: at E = 5e6 Pa a 2 mm grain then
-        # overlaps ~0.12 r for a moment (the 1e5 pour stopped at the default 0.1 r guard at t = 0.13 s).
-        w.max_overlap_ratio = 0.25
+        # overlaps ~0.12 r for a moment (the 1e5 pour stopped at the default 0.1 r guard at t = 0.13 s); mono pours
+        # set 0.2 below (MONO_POUR_MAX_OVERLAP_RATIO, tied to their rebuild budget).
         if kind == "trimodal":
             # A 21 mm grain landing on a 0.6 mm fine can squeeze it past the default guard (0.1 r) for a moment
             # (m* ~ the fine's mass, but the big grain keeps pushing). The benchmark is about cost; the largest
             # overlap of the settled bed is reported with it.
             w.max_overlap_ratio = 0.5
+    if kind == "mono":
+        w.max_overlap_ratio = MONO_POUR_MAX_OVERLAP_RATIO
+        w.rebuild_fraction = MONO_POUR_REBUILD_FRACTION
     grain_ke = 0.5 * float(w.masses.mean()) * 1e-3**2  # mean grain at 1 mm/s
     t0 = time.time()
     settled = False
@@ -154,6 +166,7 @@ def measure(path: str, threads: int, steps: int) -> dict:
     base = rss_bytes()
     w = ve.World.load(path)
     w.threads = threads
+    w.rebuild_fraction = ENGINE_DEFAULT_REBUILD_FRACTION  # measure the engine as users run it, not the pour's policy
     w.step(20)  # warm-up: first build, first force evaluation
     s0 = w.detector_stats()
     # A settled bed may not rebuild in the measured window: then report the warm-up's build (one full build of
