@@ -27,7 +27,7 @@ ENGINE_SOURCES    := $(shell find engine/CMakeLists.txt engine/pyproject.toml en
 PACKAGE_DIRS      := $(sort $(dir $(wildcard packages/*/setup.py)))
 PACKAGE_SOURCES   := $(shell find packages -type f -not -name '*.pyc' -not -path '*.egg-info*' -not -path '*/build/*')
 
-.PHONY: help setup demo test test-all env bench clean distclean
+.PHONY: help setup demo test test-all env bench bench-peers clean distclean
 
 help:
 	@echo "make demo    run the default experiment (sets everything up first)"
@@ -35,6 +35,7 @@ help:
 	@echo "make setup   only install/build: apt packages, .venv with ROS 2, interfaces, engine, vtap packages"
 	@echo "make env     a shell with the venv active (python -c 'import rclpy, vtap_interfaces.msg' works)"
 	@echo "make bench   engine micro-benchmarks (prints figures)"
+	@echo "make bench-peers  vtap vs LAMMPS and LIGGGHTS on the same beds, side by side"
 	@echo "make test-all  tests including the slow ones"
 
 setup: $(STAMPS)/packages
@@ -95,6 +96,10 @@ test-all: setup
 
 bench: setup
 	$(PY) engine/bench/bench_engine.py
+
+# vtap against LAMMPS and LIGGGHTS on the same beds (installs the peers from Debian when missing).
+bench-peers: setup
+	$(PY) engine/bench/bench_peers.py
 
 env: setup
 	@echo "Entering a shell with the vtap venv active (exit to leave)."

@@ -64,47 +64,56 @@ def bed_geometry(kind: str, n: int) -> tuple[float, object]:
     return max(radius, 2.5e-3), spec
 
 
-def pour(kind: str, n: int, path: Path, budget_s: float, threads: int, save_every_s: float) -> None:
-    """Pour (or, if a cached unsettled bed exists, keep settling it) for at most budget_s of wall time."""
+def new_bed(kind: str, n: int, threads: int = 1):
+    """The unpoured bed: n grains placed without overlap in a loose column in the cylinder, at rest (seeded)."""
     import numpy as np
     import vtap_engine as ve
     from vtap_engine import insertion
 
     radius, spec = bed_geometry(kind, n)
+    w = ve.World(contact_model="hertz_mindlin", seed=7, threads=threads)
+    m = w.add_material(**dict(MATERIAL, youngs_modulus_pa=YOUNGS_MODULUS_PA[kind]))
+    w.add_cylinder(radius_m=radius, z_bottom_m=0.0, height_m=1.0, closed_bottom=True, material=m)
+    diameters = spec.sample_diameters_m(count=n, seed=3)
+    radii = 0.5 * diameters
+    if kind == "trimodal":
+        # Size classes in stacked bands, biggest lowest: a 21 mm grain (43 000 fines' mass) landing on a bed of
+        # soft fines squeezes them past half their radius; landing on the base it deforms by ~5 %. The fines
+        # rain in around the big grains afterwards. (The bed is stratified, coarse at the bottom: it is a bed
+        # for measuring cost, not a model of a mixed pour.)
+        radii = np.sort(radii)[::-1]
+        bands = [radii[np.isclose(radii, r)] for r in np.unique(radii)[::-1]]
+    else:
+        bands = [radii]
+    z0, parts = 0.0, []
+    for k, band in enumerate(bands):
+        height = insertion.region_height_for(band, radius, packing_fraction=INSERTION_PACKING_FRACTION)
+        parts.append(insertion.place_without_overlap(band, insertion.CylinderRegion(radius, z0, z0 + height),
+                                                     seed=4 + k))
+        z0 += height
+    w.add_spheres(np.concatenate(parts), radii, material=m)
+    w.dt_s = w.critical_dt_s()
+    # The top of a 1e5-grain column falls ~0.1 m and lands at ~1.4 m/s: at E = 5e6 Pa a 2 mm grain then
+    # overlaps ~0.12 r for a moment (the 1e5 pour stopped at the default 0.1 r guard at t = 0.13 s); mono pours
+    # set 0.2 below (MONO_POUR_MAX_OVERLAP_RATIO, tied to their rebuild budget).
+    if kind == "trimodal":
+        # A 21 mm grain landing on a 0.6 mm fine can squeeze it past the default guard (0.1 r) for a moment
+        # (m* ~ the fine's mass, but the big grain keeps pushing). The benchmark is about cost; the largest
+        # overlap of the settled bed is reported with it.
+        w.max_overlap_ratio = 0.5
+    return w
+
+
+def pour(kind: str, n: int, path: Path, budget_s: float, threads: int, save_every_s: float) -> None:
+    """Pour (or, if a cached unsettled bed exists, keep settling it) for at most budget_s of wall time."""
+    import vtap_engine as ve
+
+    radius, _ = bed_geometry(kind, n)
     if path.exists():
         w = ve.World.load(str(path))
         w.threads = threads
     else:
-        w = ve.World(contact_model="hertz_mindlin", seed=7, threads=threads)
-        m = w.add_material(**dict(MATERIAL, youngs_modulus_pa=YOUNGS_MODULUS_PA[kind]))
-        w.add_cylinder(radius_m=radius, z_bottom_m=0.0, height_m=1.0, closed_bottom=True, material=m)
-        diameters = spec.sample_diameters_m(count=n, seed=3)
-        radii = 0.5 * diameters
-        if kind == "trimodal":
-            # Size classes in stacked bands, biggest lowest: a 21 mm grain (43 000 fines' mass) landing on a bed of
-            # soft fines squeezes them past half their radius; landing on the base it deforms by ~5 %. The fines
-            # rain in around the big grains afterwards. (The bed is stratified, coarse at the bottom: it is a bed
-            # for measuring cost, not a model of a mixed pour.)
-            radii = np.sort(radii)[::-1]
-            bands = [radii[np.isclose(radii, r)] for r in np.unique(radii)[::-1]]
-        else:
-            bands = [radii]
-        z0, parts = 0.0, []
-        for k, band in enumerate(bands):
-            height = insertion.region_height_for(band, radius, packing_fraction=INSERTION_PACKING_FRACTION)
-            parts.append(insertion.place_without_overlap(band, insertion.CylinderRegion(radius, z0, z0 + height),
-                                                         seed=4 + k))
-            z0 += height
-        w.add_spheres(np.concatenate(parts), radii, material=m)
-        w.dt_s = w.critical_dt_s()
-        # The top of a 1e5-grain column falls ~0.1 m and lands at ~1.4 m/s: at E = 5e6 Pa a 2 mm grain then
-        # overlaps ~0.12 r for a moment (the 1e5 pour stopped at the default 0.1 r guard at t = 0.13 s); mono pours
-        # set 0.2 below (MONO_POUR_MAX_OVERLAP_RATIO, tied to their rebuild budget).
-        if kind == "trimodal":
-            # A 21 mm grain landing on a 0.6 mm fine can squeeze it past the default guard (0.1 r) for a moment
-            # (m* ~ the fine's mass, but the big grain keeps pushing). The benchmark is about cost; the largest
-            # overlap of the settled bed is reported with it.
-            w.max_overlap_ratio = 0.5
+        w = new_bed(kind, n, threads)
     if kind == "mono":
         w.max_overlap_ratio = MONO_POUR_MAX_OVERLAP_RATIO
         w.rebuild_fraction = MONO_POUR_REBUILD_FRACTION
@@ -159,6 +168,17 @@ def grains_per_diameter(w) -> dict:
     return {f"{1e3 * di:g} mm": int(ci) for di, ci in zip(d, count, strict=True)}
 
 
+def bed_packing_fraction(positions_m, radii_m, cylinder_radius_m: float) -> float:
+    """Exact bulk packing fraction away from the wall, the base and the free surface (2 mean diameters each): the
+    number vtap and the peers must agree on for the same bed."""
+    import numpy as np
+    from vtap_engine import measure as vm
+
+    d = 2.0 * float(np.mean(radii_m))
+    return vm.bulk_packing_fraction(positions_m, radii_m, cylinder_radius_m, wall_gap_m=2 * d, bottom_gap_m=2 * d,
+                                    top_gap_m=2 * d)
+
+
 def measure(path: str, threads: int, steps: int) -> dict:
     """Runs in a subprocess: load the bed, step, report."""
     import vtap_engine as ve
@@ -188,7 +208,10 @@ def measure(path: str, threads: int, steps: int) -> dict:
         bytes_per_particle=(rss_bytes() - base) / n,
         contacts_per_grain=w.coordination_number(),
         candidates_per_grain=s1["candidates_per_grain"],
-        n=n, dt_s=w.dt_s)
+        n=n, dt_s=w.dt_s, wall_s=wall,
+        packing_fraction=bed_packing_fraction(w.positions, w.radii,
+                                              json.loads(Path(path).with_suffix(".json").read_text())
+                                              ["cylinder_radius_m"]))
 
 
 def main() -> None:

@@ -35,4 +35,5 @@ PYBIND11_MODULE(_core, m) {
     bind_world(m);
     bind_measure(m);
     bind_psd(m);
+    bind_contact_laws(m);
 }

@@ -20,8 +20,10 @@ import os as _os
 # the variable when _core (which links it) is first loaded, i.e. on the import below.
 _os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
 
-from ._core import BlowUpError, __version__, build_info  # noqa: E402
+from ._core import (BlowUpError, __version__, build_info, hertz_damping_beta,  # noqa: E402
+                    hertz_effective_restitution, linear_damping_ratio)
 from .world import World, SettleError  # noqa: E402
 from . import insertion, measure, psd  # noqa: E402
 
-__all__ = ["World", "BlowUpError", "SettleError", "build_info", "insertion", "measure", "psd", "__version__"]
+__all__ = ["World", "BlowUpError", "SettleError", "build_info", "hertz_damping_beta", "hertz_effective_restitution",
+           "linear_damping_ratio", "insertion", "measure", "psd", "__version__"]

@@ -1,0 +1,43 @@
+"""The peers benchmark's damping map: LAMMPS and LIGGGHTS get the dashpot vtap uses (engine/bench/peers)."""
+import math
+import pathlib
+import sys
+
+import pytest
+
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent.parent / "engine" / "bench"))
+
+from peers import damping_map  # noqa: E402
+
+
+@pytest.mark.parametrize("e", [0.2, 0.5, 0.8, 0.95])
+def test_liggghts_restitution_gives_vtaps_beta_through_the_textbook_formula(e):
+    beta = damping_map.vtap_beta(e)
+    e_lig = damping_map.liggghts_restitution(beta)
+    textbook = -math.log(e_lig) / math.sqrt(math.log(e_lig) ** 2 + math.pi**2)
+    assert textbook == pytest.approx(beta, rel=1e-12)
+    assert e_lig < e  # the textbook beta undershoots the tension-free one (CONTACT_LAWS.md): a smaller e is needed
+
+
+@pytest.mark.parametrize("e", [0.3, 0.5, 0.8])
+def test_lammps_tsuji_restitution_gives_sqrt5_beta(e):
+    beta = damping_map.vtap_beta(e)
+    e_t = damping_map.lammps_tsuji_restitution(beta)
+    assert 0.0 < e_t <= 1.0
+    assert damping_map.tsuji_alpha(e_t) == pytest.approx(math.sqrt(5.0) * beta, rel=1e-9)
+
+
+def test_vtap_beta_is_the_engine_value_at_e_half():
+    # CONTACT_LAWS.md tabulates zeta(0.5) = 0.255276 for the clipped law, and beta(e) = zeta(e)
+    assert damping_map.vtap_beta(0.5) == pytest.approx(0.255276, abs=1e-6)
+
+
+def test_tangential_damping_scale_is_sqrt_of_mindlin_over_hertz_stiffness():
+    # equal materials: S_t / S_n = 8 G* / (2 E*) = 2 (1 - nu^2) / ((1 + nu) (2 - nu)) = 2 (1 - nu) / (2 - nu)
+    for nu in (0.0, 0.25, 0.3, 0.45):
+        assert damping_map.tangential_damping_scale(nu) ** 2 == pytest.approx(2 * (1 - nu) / (2 - nu), rel=1e-12)
+
+
+def test_an_unreachable_tsuji_alpha_is_refused():
+    with pytest.raises(ValueError, match="beta"):
+        damping_map.lammps_tsuji_restitution(5.0)
