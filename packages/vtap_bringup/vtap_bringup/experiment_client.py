@@ -52,10 +52,12 @@ class ExperimentClient:
         rclpy.try_shutdown(context=self._context)
 
     # ---- helpers -----------------------------------------------------------------------------------------------
-    def _wait(self, future, what: str, timeout_s: Optional[float]):
+    def _wait(self, future, what: str, timeout_s: Optional[float], poll: Optional[Callable[[], None]] = None):
         deadline = None if timeout_s is None else time.monotonic() + timeout_s
         while not future.done():
             self._check()
+            if poll is not None:
+                poll()
             if deadline is not None and time.monotonic() > deadline:
                 raise ClientError(f"{what}: no answer within {timeout_s:g} s")
             time.sleep(0.02)
@@ -103,17 +105,19 @@ class ExperimentClient:
     def reset(self, timeout_s: float = 60.0) -> Trigger.Response:
         return self._wait(self._reset.call_async(Trigger.Request()), "reset", timeout_s)
 
-    def pour(self, goal: Optional[Pour.Goal] = None, on_feedback=None, timeout_s: Optional[float] = None):
-        """(status, Pour.Result)."""
-        return self._run_action(self._pour, goal or Pour.Goal(), on_feedback, "pour", timeout_s)
+    def pour(self, goal: Optional[Pour.Goal] = None, on_feedback=None, timeout_s: Optional[float] = None,
+             cancel: Optional[threading.Event] = None):
+        """(status, Pour.Result); setting `cancel` (from any thread) requests a cancel of the goal."""
+        return self._run_action(self._pour, goal or Pour.Goal(), on_feedback, "pour", timeout_s, cancel=cancel)
 
     def run_taps(self, goal: RunTaps.Goal, on_feedback=None, timeout_s: Optional[float] = None,
-                 cancel_after_taps: Optional[int] = None):
-        """(status, RunTaps.Result); cancel_after_taps requests a cancel once that tap's feedback arrived."""
-        return self._run_action(self._taps, goal, on_feedback, "run_taps", timeout_s, cancel_after_taps)
+                 cancel_after_taps: Optional[int] = None, cancel: Optional[threading.Event] = None):
+        """(status, RunTaps.Result); cancel_after_taps requests a cancel once that tap's feedback arrived, setting
+        `cancel` (from any thread) requests one at once."""
+        return self._run_action(self._taps, goal, on_feedback, "run_taps", timeout_s, cancel_after_taps, cancel)
 
     def _run_action(self, client: ActionClient, goal, on_feedback, what: str, timeout_s: Optional[float],
-                    cancel_after_taps: Optional[int] = None):
+                    cancel_after_taps: Optional[int] = None, cancel: Optional[threading.Event] = None):
         handle_box = []
 
         def feedback(msg) -> None:
@@ -127,5 +131,10 @@ class ExperimentClient:
         if not handle.accepted:
             raise ClientError(f"{what}: goal rejected")
         handle_box.append(handle)
-        response = self._wait(handle.get_result_async(), f"{what} result", timeout_s)
+
+        def cancel_when_asked() -> None:
+            if cancel is not None and cancel.is_set() and len(handle_box) == 1:
+                handle_box.append(handle.cancel_goal_async())
+
+        response = self._wait(handle.get_result_async(), f"{what} result", timeout_s, poll=cancel_when_asked)
         return response.status, response.result

@@ -18,6 +18,7 @@ NODES: Dict[str, tuple] = {
     "sim": ("vtap_sim.simulation_node", "vtap_sim.yaml"),
     "tapper": ("vtap_tapper.tapper_node", "vtap_tapper.yaml"),
     "recorder": ("vtap_recorder.recorder_node", "vtap_recorder.yaml"),
+    "bridge": ("vtap_bridge.foxglove_bridge_node", "vtap_bridge.yaml"),
 }
 
 

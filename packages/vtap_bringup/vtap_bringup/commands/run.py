@@ -29,6 +29,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--no-start", action="store_true", help="use a running node set, never start one")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
     parser.add_argument("--no-record", action="store_true", help="do not record the run into a bag")
+    parser.add_argument("--bridge", action="store_true",
+                        help="when starting the node set, also start the Foxglove WebSocket bridge "
+                             "(ws://127.0.0.1:8765, see `vtap bridge`)")
 
 
 def _goal_from_scenario(scenario) -> Any:
@@ -164,7 +167,7 @@ def run(args: argparse.Namespace) -> int:
             if args.no_start:
                 print("vtap run: no node set is running (start one with `vtap up`)", file=sys.stderr)
                 return 1
-            names = ["sim", "tapper"] + ([] if args.no_record else ["recorder"])
+            names = ["sim", "tapper"] + ([] if args.no_record else ["recorder"]) + (["bridge"] if args.bridge else [])
             nodes = NodeSet(names, log_dir=out / "logs").start()
             client._check = nodes.check
             print(f"vtap run: started the node set (logs in {out / 'logs'})", flush=True)
