@@ -10,8 +10,19 @@ VTAP = pathlib.Path(sys.prefix) / "bin" / "vtap"
 def test_help_lists_the_subcommands():
     out = subprocess.run([str(VTAP), "--help"], capture_output=True, text=True, timeout=60)
     assert out.returncode == 0, out.stderr
-    for command in ("doctor", "run", "up", "node", "bag", "play"):
+    for command in ("doctor", "run", "up", "node", "bag", "play", "bridge", "sila"):
         assert command in out.stdout
+
+
+def test_bridge_and_sila_refuse_bad_options_naming_them():
+    # refused before anything binds or starts: a non-loopback address without TLS, ports and rates out of range
+    for args, words in [(["sila", "--address", "192.0.2.10"], "--address 192.0.2.10 is not a loopback address"),
+                        (["sila", "--port", "0"], "--port 0 is out of range"),
+                        (["sila", "--cert", "/no/such.pem"], "--cert and --key go together"),
+                        (["bridge", "--port", "70000"], "--port 70000 is out of range"),
+                        (["bridge", "--max-rate-hz", "0"], "--max-rate-hz 0.0 is out of range")]:
+        out = subprocess.run([str(VTAP), *args], capture_output=True, text=True, timeout=60)
+        assert out.returncode == 2 and words in out.stderr, (args, out.stderr)
 
 
 def test_doctor_passes_and_reports_versions():
