@@ -2,8 +2,9 @@
 
 `vtap sila` starts the node set itself (none runs on the test's domain) and serves the TappedDensityTester feature
 in plain text on a free loopback port. The client (sila2.client.SilaClient, built from the server's own feature
-definitions) runs a smoke test to completion with intermediate responses, reads the report property, cancels a run
-mid-way (the tester is idle again, and healthy: the next run succeeds), and sees bad parameters refused by name.
+definitions) runs a test to completion (tiny.yaml; smoke.yaml in the slow suite) with intermediate responses, reads
+the report property, cancels a run mid-way (the tester is idle again, and healthy: the next run succeeds), and sees
+bad parameters refused by name.
 """
 from __future__ import annotations
 
@@ -88,21 +89,27 @@ def test_the_server_describes_itself_as_a_tapped_density_tester(tester):
     assert client.TappedDensityTester.TesterState.get() == "Idle"
 
 
-def test_a_smoke_test_runs_to_completion_with_a_reading_per_tap_and_the_report(tester):
+@pytest.mark.parametrize("scenario, method, schedule", [
+    (TINY, "scenario", [1, 3]),
+    pytest.param(SMOKE, "paper_3mm_4hz", [2, 4], marks=pytest.mark.slow),  # 1.5-4 min here: make test-all
+], ids=["tiny", "smoke"])
+def test_a_test_runs_to_completion_with_a_reading_per_tap_and_the_report(tester, scenario, method, schedule):
     client, proc = tester
     feature = client.TappedDensityTester
-    instance = feature.RunTapTest(Scenario=str(SMOKE), MethodPreset="paper_3mm_4hz", TapSchedule=[2, 4])
+    instance = feature.RunTapTest(Scenario=str(scenario), MethodPreset=method, TapSchedule=schedule)
     readings = Readings(instance)
     _wait_done(instance, 240.0)
     r = instance.get_responses()
     time.sleep(0.5)  # the subscription's last item
     seen = readings.list()
     taps = [x.TapIndex for x in seen]
-    print(f"smoke via SiLA: {r.TotalTaps} taps, V0 {r.InitialVolume * 1e6:.4f} mL -> Vf {r.FinalVolume * 1e6:.4f} mL,"
-          f" Hausner {r.HausnerRatio:.4f}, Carr {r.CompressibilityIndex:.2f} %, {len(seen)} readings")
-    assert r.Method == "paper_3mm_4hz" and r.TotalTaps >= 4
+    print(f"{scenario.stem} via SiLA: {r.TotalTaps} taps, V0 {r.InitialVolume * 1e6:.4f} mL -> "
+          f"Vf {r.FinalVolume * 1e6:.4f} mL, Hausner {r.HausnerRatio:.4f}, Carr {r.CompressibilityIndex:.2f} %, "
+          f"{len(seen)} readings")
+    assert r.Method == (method if method != "scenario" else "custom") and r.TotalTaps >= schedule[-1]
     assert taps == list(range(0, r.TotalTaps + 1)), taps  # tap 0 (the poured bed), then one per tap
-    assert all(x.ApparentDensity > 0 and x.BedHeight > 0 and x.TapsPlanned >= 4 for x in seen)
+    assert all(x.ApparentDensity > 0 and x.BedHeight > 0 and x.TapsPlanned >= x.TapIndex for x in seen), seen
+    assert seen[-1].TapsPlanned == r.TotalTaps and seen[-1].SimTime > seen[0].SimTime
     assert seen[-1].ApparentDensity == pytest.approx(r.TappedDensity, rel=1e-9)
     assert r.SampleMass > 0 and r.FinalVolume <= r.InitialVolume
     assert r.BulkDensity == pytest.approx(r.SampleMass / r.InitialVolume, rel=REL)

@@ -114,13 +114,8 @@ class TappedDensityTester(TappedDensityTesterBase):
                 raise TestCancelled(f"cancelled while pouring: {poured.message}")
             if status != STATUS_SUCCEEDED or not poured.success or poured.metrics.particle_count == 0:
                 raise TestFailed(f"pour failed: {poured.message}")
-            m = poured.metrics
             goal = tap_goal(request)
-            planned = int(goal.tap_schedule[-1]) if len(goal.tap_schedule) else int(goal.tap_count)
-            instance.send_intermediate_response(_reading(
-                0, planned, poured.bulk_density_kgpm3, m.apparent_packing_fraction, m.bed_height_m,
-                m.header.stamp.sec + m.header.stamp.nanosec * 1e-9))
-            self._state(TAPPING)
+            self._state(TAPPING)  # RunTaps' feedback starts with tap 0: the bed read before the first tap
 
             def on_feedback(fb) -> None:
                 instance.send_intermediate_response(_reading(fb.tap_index, fb.taps_planned, fb.apparent_density_kgpm3,

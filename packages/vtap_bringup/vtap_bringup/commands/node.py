@@ -1,4 +1,4 @@
-"""`vtap node sim|tapper|recorder [--ros-args ...]`: one node in this process (default: the checkout's params)."""
+"""`vtap node sim|tapper|recorder|bridge [--ros-args ...]`: one node in this process (default: the checkout params)."""
 import argparse
 import importlib
 
@@ -19,4 +19,4 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
-COMMAND = Command("node", "Run one vtap node (sim, tapper or recorder) in the foreground.", add_arguments, run)
+COMMAND = Command("node", "Run one vtap node (sim, tapper, recorder or bridge) in the foreground.", add_arguments, run)
