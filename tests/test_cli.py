@@ -28,7 +28,7 @@ def test_bridge_and_sila_refuse_bad_options_naming_them():
 def test_doctor_passes_and_reports_versions():
     out = subprocess.run([str(VTAP), "doctor"], capture_output=True, text=True, timeout=120)
     assert out.returncode == 0, out.stdout + out.stderr
-    for name in ("python", "ros", "rmw", "vtap_interfaces", "engine"):
+    for name in ("python", "ros", "rmw", "vtap_interfaces", "engine", "bridges"):
         line = next(line for line in out.stdout.splitlines() if f" {name} " in line)
         assert line.startswith("ok"), line
     assert "rmw_fastrtps_cpp" in out.stdout

@@ -79,7 +79,17 @@ def check_engine() -> Check:
     return Check("engine", True, ", ".join(parts))
 
 
-CHECKS: List[Callable[[], Check]] = [check_python, check_ros, check_rmw, check_interfaces, check_engine]
+def check_bridges() -> Check:
+    import foxglove  # noqa: F401  (the Foxglove WebSocket bridge, vtap bridge)
+
+    from vtap_sila.generated.tappeddensitytester import TappedDensityTesterFeature  # sila2 parses the definition
+
+    return Check("bridges", True, f"foxglove-sdk {_dist_version('foxglove-sdk')}, sila2 {_dist_version('sila2')} "
+                                  f"({TappedDensityTesterFeature.fully_qualified_identifier} loads)")
+
+
+CHECKS: List[Callable[[], Check]] = [check_python, check_ros, check_rmw, check_interfaces, check_engine,
+                                     check_bridges]
 
 
 def run_checks() -> List[Check]:
