@@ -42,3 +42,15 @@ def test_make_demo_runs_the_default_tap_test():
                          timeout=1200)
     assert out.returncode == 0, out.stdout[-3000:] + out.stderr[-3000:]
     assert "Hausner ratio" in out.stdout and "tapped density" in out.stdout
+
+
+def test_bridge_on_a_port_in_use_says_so_and_exits_1():
+    import socket
+
+    with socket.socket() as taken:
+        taken.bind(("127.0.0.1", 0))
+        taken.listen()
+        port = taken.getsockname()[1]
+        out = subprocess.run([str(VTAP), "bridge", "--port", str(port)], cwd=REPO, capture_output=True, text=True,
+                             timeout=60)
+    assert out.returncode == 1 and f"port {port}: cannot serve" in out.stderr and "in use" in out.stderr, out.stderr

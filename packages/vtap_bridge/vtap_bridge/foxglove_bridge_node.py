@@ -21,6 +21,7 @@ clients, so only do that on a network you trust.
 """
 from __future__ import annotations
 
+import sys
 import threading
 import time
 from typing import Dict, List, Optional, Set
@@ -44,6 +45,11 @@ DEFAULT_TOPICS = ["/clock", "/diagnostics", "/vtap/particles", "/vtap/packing_me
 DEFAULT_LARGE_TOPICS = ["/vtap/particles"]
 CLOCK_TOPIC = "/clock"
 SERVER_NAME = "vtap"
+DROP_LOG_PERIOD_S = 30.0  # the log gets the drop counts at most this often (they are on /diagnostics every period)
+
+
+class BridgeStartError(RuntimeError):
+    """The WebSocket server could not listen on the given host and port (address not local, port in use, ...)."""
 
 
 class _Listener(ServerListener):
@@ -115,14 +121,18 @@ class FoxgloveBridgeNode(Node):
         self._topics: Dict[str, _BridgedTopic] = {}
         self._by_channel: Dict[int, _BridgedTopic] = {}
         self._warned: Set[str] = set()
-        self._last_drop_report = 0
+        self._last_drop_report = 0                # drops counted at the last log line
+        self._last_drop_report_s = -DROP_LOG_PERIOD_S
         self._late_joiners: List[tuple] = []  # (topic, client) owed the latched message (sent from a timer)
 
         self._fox_context = foxglove.Context()
-        self._server = foxglove.start_server(
-            name=SERVER_NAME, host=self._host, port=self.get_parameter("port").value,
-            server_listener=_Listener(self), context=self._fox_context,
-            message_backlog_size=self.get_parameter("client_backlog_messages").value)
+        port = self.get_parameter("port").value
+        try:
+            self._server = foxglove.start_server(
+                name=SERVER_NAME, host=self._host, port=port, server_listener=_Listener(self),
+                context=self._fox_context, message_backlog_size=self.get_parameter("client_backlog_messages").value)
+        except Exception as exc:  # noqa: BLE001 -- the SDK raises RuntimeError/ValueError/OSError: say which input
+            raise BridgeStartError(f"host {self._host!r}, port {port}: cannot serve WebSockets there ({exc})") from exc
         self.port = self._server.port
         self._diag_pub = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
         self.create_timer(self.get_parameter("discovery_period_s").value, self._discover)
@@ -267,9 +277,13 @@ class FoxgloveBridgeNode(Node):
         msg.header.stamp = self.get_clock().now().to_msg()
         self._diag_pub.publish(msg)
         dropped = int(next(v.value for v in status.values if v.key == "dropped by the rate limits"))
-        if dropped >= self._last_drop_report + 100:  # a line now and then, not one per drop
-            self._last_drop_report = dropped
-            self.get_logger().info(status.message)
+        now = time.monotonic()
+        if dropped > self._last_drop_report and now - self._last_drop_report_s >= DROP_LOG_PERIOD_S:
+            per_topic = ", ".join(f"{v.key.split(' ')[0]} {v.value}" for v in status.values
+                                  if v.key.endswith("dropped by the rate limit"))
+            self.get_logger().info(f"{status.message} ({dropped - self._last_drop_report} since the last line; "
+                                   f"{per_topic})")
+            self._last_drop_report, self._last_drop_report_s = dropped, now
 
     def shutdown(self) -> None:
         self._server.stop()
@@ -283,6 +297,10 @@ def main(args=None) -> None:
         rclpy.spin(node)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
+    except BridgeStartError as exc:
+        print(f"vtap_bridge: {exc}", file=sys.stderr, flush=True)
+        rclpy.try_shutdown()
+        sys.exit(1)
     finally:
         if node is not None:
             node.shutdown()
