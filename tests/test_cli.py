@@ -54,3 +54,16 @@ def test_bridge_on_a_port_in_use_says_so_and_exits_1():
         out = subprocess.run([str(VTAP), "bridge", "--port", str(port)], cwd=REPO, capture_output=True, text=True,
                              timeout=60)
     assert out.returncode == 1 and f"port {port}: cannot serve" in out.stderr and "in use" in out.stderr, out.stderr
+
+
+def test_sila_on_a_port_in_use_says_so_before_starting_anything():
+    import socket
+
+    with socket.socket() as taken:
+        taken.bind(("127.0.0.1", 0))
+        taken.listen()
+        port = taken.getsockname()[1]
+        out = subprocess.run([str(VTAP), "sila", "--port", str(port)], cwd=REPO, capture_output=True, text=True,
+                             timeout=60)
+    assert out.returncode == 1 and f"cannot listen on 127.0.0.1:{port}" in out.stderr, out.stderr
+    assert "started the node set" not in out.stdout

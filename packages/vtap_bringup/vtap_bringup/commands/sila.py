@@ -60,6 +60,24 @@ def _check(args: argparse.Namespace) -> str:
     return ""
 
 
+def _bind_problem(address: str, port: int) -> str:
+    """'' when address:port can be listened on now, else why not (checked before any node is started)."""
+    import socket
+
+    try:
+        infos = socket.getaddrinfo(address, port, type=socket.SOCK_STREAM)
+    except OSError as exc:
+        return f"--address {address}: {exc}"
+    family, kind, proto, _, sockaddr = infos[0]
+    with socket.socket(family, kind, proto) as probe:
+        probe.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)  # as servers do: a port in TIME_WAIT is free
+        try:
+            probe.bind(sockaddr)
+        except OSError as exc:
+            return f"cannot listen on {address}:{port} (--address, --port): {exc.strerror or exc}"
+    return ""
+
+
 def run(args: argparse.Namespace) -> int:
     from vtap_bringup.experiment_client import ClientError, ExperimentClient
     from vtap_bringup.supervisor import NodeExited, NodeSet
@@ -69,6 +87,10 @@ def run(args: argparse.Namespace) -> int:
     if problem:
         print(f"vtap sila: {problem}", file=sys.stderr)
         return 2
+    problem = _bind_problem(args.address, args.port)
+    if problem:
+        print(f"vtap sila: {problem}", file=sys.stderr)
+        return 1
     nodes = None
     probe = ExperimentClient()
     try:
