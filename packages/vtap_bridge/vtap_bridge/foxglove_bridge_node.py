@@ -124,6 +124,7 @@ class FoxgloveBridgeNode(Node):
         self._last_drop_report = 0                # drops counted at the last log line
         self._last_drop_report_s = -DROP_LOG_PERIOD_S
         self._late_joiners: List[tuple] = []  # (topic, client) owed the latched message (sent from a timer)
+        self._early_subscribers: Dict[int, Set[int]] = {}  # channel id -> clients that subscribed before it was ours
 
         self._fox_context = foxglove.Context()
         port = self.get_parameter("port").value
@@ -147,18 +148,23 @@ class FoxgloveBridgeNode(Node):
     def client_subscribed(self, client_id: int, channel_id: int) -> None:
         with self._lock:
             bridged = self._by_channel.get(channel_id)
-            if bridged is None:
+            if bridged is None:  # a client that subscribed as soon as it saw the advertisement, before _advertise
+                self._early_subscribers.setdefault(channel_id, set()).add(client_id)  # registered the channel
                 return
-            bridged.clients.add(client_id)
-            if bridged.throttle is not None:
-                bridged.throttle.add_client(client_id)
-            if bridged.latched:
-                self._late_joiners.append((bridged, client_id))
+            self._add_client(bridged, client_id)
+
+    def _add_client(self, bridged: _BridgedTopic, client_id: int) -> None:
+        bridged.clients.add(client_id)
+        if bridged.throttle is not None:
+            bridged.throttle.add_client(client_id)
+        if bridged.latched:
+            self._late_joiners.append((bridged, client_id))
 
     def client_unsubscribed(self, client_id: int, channel_id: int) -> None:
         with self._lock:
             bridged = self._by_channel.get(channel_id)
             if bridged is None:
+                self._early_subscribers.get(channel_id, set()).discard(client_id)
                 return
             bridged.clients.discard(client_id)
             if bridged.throttle is not None:
@@ -201,6 +207,8 @@ class FoxgloveBridgeNode(Node):
         with self._lock:
             self._topics[topic] = bridged
             self._by_channel[channel.id()] = bridged
+            for client_id in self._early_subscribers.pop(channel.id(), set()):
+                self._add_client(bridged, client_id)
         limit = f", at most {rate_hz:g} Hz per client" if rate_hz else ""
         self.get_logger().info(f"advertising {topic} [{type_name}] as channel {channel.id()}{limit}")
 
