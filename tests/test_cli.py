@@ -10,14 +10,25 @@ VTAP = pathlib.Path(sys.prefix) / "bin" / "vtap"
 def test_help_lists_the_subcommands():
     out = subprocess.run([str(VTAP), "--help"], capture_output=True, text=True, timeout=60)
     assert out.returncode == 0, out.stderr
-    for command in ("doctor", "run", "up", "node", "bag", "play"):
+    for command in ("doctor", "run", "up", "node", "bag", "play", "bridge", "sila"):
         assert command in out.stdout
+
+
+def test_bridge_and_sila_refuse_bad_options_naming_them():
+    # refused before anything binds or starts: a non-loopback address without TLS, ports and rates out of range
+    for args, words in [(["sila", "--address", "192.0.2.10"], "--address 192.0.2.10 is not a loopback address"),
+                        (["sila", "--port", "0"], "--port 0 is out of range"),
+                        (["sila", "--cert", "/no/such.pem"], "--cert and --key go together"),
+                        (["bridge", "--port", "70000"], "--port 70000 is out of range"),
+                        (["bridge", "--max-rate-hz", "0"], "--max-rate-hz 0.0 is out of range")]:
+        out = subprocess.run([str(VTAP), *args], capture_output=True, text=True, timeout=60)
+        assert out.returncode == 2 and words in out.stderr, (args, out.stderr)
 
 
 def test_doctor_passes_and_reports_versions():
     out = subprocess.run([str(VTAP), "doctor"], capture_output=True, text=True, timeout=120)
     assert out.returncode == 0, out.stdout + out.stderr
-    for name in ("python", "ros", "rmw", "vtap_interfaces", "engine"):
+    for name in ("python", "ros", "rmw", "vtap_interfaces", "engine", "bridges"):
         line = next(line for line in out.stdout.splitlines() if f" {name} " in line)
         assert line.startswith("ok"), line
     assert "rmw_fastrtps_cpp" in out.stdout
@@ -31,3 +42,28 @@ def test_make_demo_runs_the_default_tap_test():
                          timeout=1200)
     assert out.returncode == 0, out.stdout[-3000:] + out.stderr[-3000:]
     assert "Hausner ratio" in out.stdout and "tapped density" in out.stdout
+
+
+def test_bridge_on_a_port_in_use_says_so_and_exits_1():
+    import socket
+
+    with socket.socket() as taken:
+        taken.bind(("127.0.0.1", 0))
+        taken.listen()
+        port = taken.getsockname()[1]
+        out = subprocess.run([str(VTAP), "bridge", "--port", str(port)], cwd=REPO, capture_output=True, text=True,
+                             timeout=60)
+    assert out.returncode == 1 and f"port {port}: cannot serve" in out.stderr and "in use" in out.stderr, out.stderr
+
+
+def test_sila_on_a_port_in_use_says_so_before_starting_anything():
+    import socket
+
+    with socket.socket() as taken:
+        taken.bind(("127.0.0.1", 0))
+        taken.listen()
+        port = taken.getsockname()[1]
+        out = subprocess.run([str(VTAP), "sila", "--port", str(port)], cwd=REPO, capture_output=True, text=True,
+                             timeout=60)
+    assert out.returncode == 1 and f"cannot listen on 127.0.0.1:{port}" in out.stderr, out.stderr
+    assert "started the node set" not in out.stdout
