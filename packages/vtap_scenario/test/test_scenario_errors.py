@@ -131,7 +131,8 @@ def test_largest_grain_wider_than_the_cylinder(minimal):
     ({"frequency_hz": 0.0}, "tap.frequency_hz"),
     ({"lift_shape": "sine"}, "tap.lift_shape"),
     ({"schedule": [10, 5]}, "tap.schedule[1]"),
-    ({"schedule": []}, "tap.schedule"),
+    ({"schedule": []}, "tap.extension_taps"),  # pour-only needs extension_taps: 0
+    ({"schedule": {}}, "tap.schedule"),
     ({"schedule": [10, 500, 1250], "max_taps": 1000}, "tap.max_taps"),
     ({"extension_tolerance_percent": 0}, "tap.extension_tolerance_percent"),
 ])
@@ -234,3 +235,13 @@ def test_not_a_mapping():
 def test_missing_file():
     err = error_for("/nonexistent/scenario.yaml")
     assert err.field == "<file>"
+
+
+def test_an_empty_schedule_is_a_pour_only_experiment(minimal):
+    minimal["tap"] = {"schedule": [], "extension_taps": 0}
+    s = vtap_scenario.from_mapping(minimal)
+    assert s.pour_only and s.tap.schedule == ()
+    again = vtap_scenario.load_text(s.to_yaml())  # the normal form keeps it pour-only
+    assert again == s and again.pour_only
+    minimal["tap"] = {"schedule": [10]}
+    assert not vtap_scenario.from_mapping(minimal).pour_only

@@ -77,6 +77,11 @@ class Scenario:
                                field_prefix="tap.")
 
     @property
+    def pour_only(self) -> bool:
+        """tap.schedule is empty: pour, settle and read the bulk volume; no tap program."""
+        return self.tap.pour_only
+
+    @property
     def grain_material(self) -> Material:
         return self.materials[self.fill.material]
 

@@ -106,18 +106,21 @@ class Text:
 
 @dataclass(frozen=True)
 class AscendingCounts:
-    """A non-empty, strictly ascending list of positive integers (cumulative tap counts)."""
+    """A non-empty (or, with allow_empty, possibly empty), strictly ascending list of positive integers (cumulative
+    tap counts)."""
 
     unit: str = ""
     max_value: int = 10**7
+    allow_empty: bool = False
 
     def allowed(self) -> str:
-        return f"a non-empty, strictly ascending list of integers in [1, {self.max_value}]"
+        size = "possibly empty" if self.allow_empty else "non-empty"
+        return f"a {size}, strictly ascending list of integers in [1, {self.max_value}]"
 
     def parse(self, value: Any, path: str) -> tuple:
         if not isinstance(value, (str, bytes, Mapping)) and hasattr(value, "__len__") and hasattr(value, "__iter__"):
             value = list(value)  # array.array from a ROS message, numpy arrays
-        if not isinstance(value, list) or not value:
+        if not isinstance(value, list) or not (value or self.allow_empty):
             raise ScenarioError(path, value, self.allowed())
         item = Number(ge=1, le=self.max_value, integer=True)
         out = []

@@ -121,7 +121,9 @@ class Tap:
                                           nullable=True, default_doc="the preset's (0.75 for custom)")
     impact_duration_s: Optional[float] = spec(IMPACT_DURATION, "the anvil stops the container in this time",
                                               default=None, nullable=True, default_doc="the preset's (0.001)")
-    schedule: Tuple[int, ...] = spec(AscendingCounts(), "cumulative tap counts at which the volume is read",
+    schedule: Tuple[int, ...] = spec(AscendingCounts(allow_empty=True),
+                                     "cumulative tap counts at which the volume is read; [] = a pour-only "
+                                     "experiment (no taps: the bulk reading is the result; extension_taps must be 0)",
                                      default=(10, 500, 1250))
     extension_taps: int = spec(Number(ge=0, le=10**6, integer=True),
                                "pharmacopoeia rule: after the schedule, repeat this many taps while the last two "
@@ -131,7 +133,17 @@ class Tap:
                                               default=2.0)
     max_taps: int = spec(Number(ge=1, le=10**7, integer=True), "never more taps than this in all", default=10000)
 
+    @property
+    def pour_only(self) -> bool:
+        """No taps at all: the experiment ends with the poured (bulk) bed."""
+        return not self.schedule
+
     def finish(self, path: str) -> "Tap":
+        if self.pour_only:
+            if self.extension_taps != 0:
+                raise ScenarioError(f"{path}.extension_taps", self.extension_taps,
+                                    "0 when tap.schedule is empty (a pour-only experiment has no taps to extend)")
+            return self
         if self.max_taps < self.schedule[-1]:
             raise ScenarioError(f"{path}.max_taps", self.max_taps,
                                 f">= the last scheduled reading ({self.schedule[-1]} taps)")

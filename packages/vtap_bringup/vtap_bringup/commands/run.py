@@ -96,6 +96,34 @@ def summary_text(d: Dict[str, Any]) -> str:
     return "\n".join(lines) + "\n"
 
 
+def _write_pour_only(out: pathlib.Path, scenario, loaded, poured, wall_s: float, recording: bool) -> int:
+    """A pour-only scenario (tap.schedule: []): the bulk reading is the result; no tap curve, so no plots."""
+    m = poured.metrics
+    report = {"format": "vtap-report", "version": 1, "scenario": scenario.name,
+              "scenario_yaml": loaded.normalised_yaml, "pour_only": True,
+              "pour": {"success": poured.success, "message": poured.message, "particle_count": m.particle_count,
+                       "total_mass_kg": m.total_mass_kg, "bed_height_m": m.bed_height_m,
+                       "bulk_volume_m3": poured.bulk_volume_m3, "bulk_density_kgpm3": poured.bulk_density_kgpm3,
+                       "apparent_packing_fraction": m.apparent_packing_fraction,
+                       "bulk_packing_fraction": m.bulk_packing_fraction},
+              "wall_time_s": wall_s}
+    if recording:
+        report["bag"] = str((out / out.name).resolve())
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "report.json").write_text(json.dumps(report, indent=2) + "\n", encoding="utf-8")
+    text = (f"vtap pour-only test: {scenario.name}\n"
+            f"  sample                 {m.particle_count} grains, {m.total_mass_kg * 1e3:.3f} g\n"
+            f"  pour                   {poured.message}\n"
+            f"  bulk volume V0         {poured.bulk_volume_m3 * 1e6:.4f} mL\n"
+            f"  bulk density           {poured.bulk_density_kgpm3 / 1000:.4f} g/mL\n"
+            f"  packing fraction       {m.apparent_packing_fraction:.4f} apparent, {m.bulk_packing_fraction:.4f} "
+            "bulk region (exact)\n"
+            f"  wall time              {wall_s:.1f} s\n")
+    (out / "summary.txt").write_text(text, encoding="utf-8")
+    print(text + f"report: {out / 'report.json'} (pour only: no tap curve, no plots)", flush=True)
+    return 0
+
+
 def _write_report(out: pathlib.Path) -> int:
     """`vtap report` on the finished run: plots + report.md/html in <out>/report (vtap_report)."""
     from vtap_report.report_builder import write_report
@@ -182,6 +210,8 @@ def run(args: argparse.Namespace) -> int:
               f"bed {poured.metrics.bed_height_m * 1e3:.2f} mm", flush=True)
         if poured.metrics.particle_count == 0:
             return 1
+        if scenario.pour_only:
+            return _write_pour_only(out, scenario, loaded, poured, time.monotonic() - started, recording)
         goal = _goal_from_scenario(scenario)
         # a bar on a terminal, periodic status lines in logs (vtap_bringup.progress)
         with TapProgress(int(scenario.tap.schedule[-1]), disable=args.quiet) as progress:

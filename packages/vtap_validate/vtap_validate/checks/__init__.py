@@ -1,0 +1,1 @@
+"""One module per validation check; each exposes CHECK (a vtap_validate.registry.Check)."""

@@ -1,0 +1,75 @@
+"""The paper's Table 3-1: our final density against theirs, case by case, with the difference explained.
+
+Our figure is the exact bulk packing fraction (2 mean diameters away from the wall, floor and free surface) after
+the last tap, or of the poured bed for case 5 (no vibration). The paper does not say which region its "final
+density" covers, nor its material parameters or tap count (see the scenario files).
+
+Full mode (the full-size scenarios, hours here) compares each case with the paper's value within 0.02. Quick mode
+runs the *_scaled scenarios (narrower cylinders, about 8 diameters deep, 4 taps): their numbers are not the paper's
+experiment, so quick mode prints the table with the differences and what explains them, and attaches no pass/fail
+to it (informational); the physics checks (wall effect, RCP, ...) carry the pass/fail in quick mode.
+"""
+from __future__ import annotations
+
+from vtap_validate import correlations as corr
+from vtap_validate.checks import plotting
+from vtap_validate.comparison import band, compare
+from vtap_validate.registry import FULL, QUICK, Check, Context, Outcome
+
+PAPER = {1: 0.6402, 2: 0.6434, 3: 0.6091, 4: 0.6270, 5: 0.6525}
+TOLERANCE = 0.02  # full size: the same experiment, up to the unknown material parameters and tap count
+
+
+def _explain(case: int, s, rec, mode: str) -> str:
+    d = s.psd.mean_diameter_m
+    parts = []
+    if mode == QUICK:
+        parts.append(f"scaled: D/d {s.container.diameter_m / d:.0f} (paper {0.1 / d if case < 5 else 0.036 / d:.0f}), "
+                     f"{rec['pour']['particle_count']} grains")
+        if case < 5:
+            parts.append(f"{rec['taps']['tap_index'][-1]} taps only")
+    if case == 5:
+        parts.append("proportions assumed (mass 70:20:10)")
+    else:
+        parts.append("tap count not given by the paper")
+    parts.append("material parameters not given by the paper")
+    return "; ".join(parts)
+
+
+def run(ctx: Context) -> Outcome:
+    outcome = Outcome()
+    rows = []
+    ours, theirs = [], []
+    for case in sorted(PAPER):
+        name = f"table3_1_case{case}" + ("_scaled" if ctx.mode == QUICK else "")
+        s = ctx.scenario(name)
+        rec = ctx.cache.run(s)
+        value = rec["pour"]["bulk_packing_fraction"] if s.pour_only else rec["taps"]["bulk_packing_fraction"][-1]
+        ours.append(value)
+        theirs.append(PAPER[case])
+        if ctx.mode == FULL:
+            outcome.comparisons.append(compare(f"Table 3-1 case {case}: final packing", value,
+                                               band(PAPER[case], TOLERANCE, corr.PAPER_TABLE_3_1)))
+        rows.append((f"{case}" + (" (scaled)" if ctx.mode == QUICK else ""), name, f"{value:.4f}",
+                     f"{PAPER[case]:.4f}", f"{value - PAPER[case]:+.4f}", _explain(case, s, rec, ctx.mode)))
+    outcome.tables.append(("Table 3-1: final packing fraction, vtap vs the paper",
+                           ("case", "scenario", "vtap", "paper", "difference", "why they differ"), rows))
+    if ctx.mode == QUICK:
+        outcome.notes.append("quick mode: scaled cases, informational (no pass/fail); `vtap validate --full` runs the "
+                             "full-size cases (hours) and compares within 0.02")
+    fig, ax = plotting.figure(6.0, 3.8)
+    x = list(range(1, len(ours) + 1))
+    ax.bar([i - 0.18 for i in x], theirs, width=0.36, color="0.6", label="paper (Table 3-1)")
+    ax.bar([i + 0.18 for i in x], ours, width=0.36, color="tab:blue",
+           label="vtap" + (" (scaled cases)" if ctx.mode == QUICK else ""))
+    ax.set_xticks(x, [f"case {i}" for i in x])
+    ax.set_ylim(0.45, 0.7)
+    ax.set_ylabel("final packing fraction")
+    ax.set_title(f"Table 3-1 ({ctx.mode})")
+    ax.legend(fontsize=8, loc="lower right")
+    outcome.plots.append(plotting.save(fig, ctx.out_dir / "table_3_1.png"))
+    return outcome
+
+
+CHECK = Check("table_3_1", "The paper's Table 3-1 cases", (QUICK, FULL), run, __doc__ or "",
+              informational_modes=(QUICK,))

@@ -1,0 +1,79 @@
+"""Poured packing of equal spheres against the cylinder/grain diameter ratio D/d (the paper's Figure 3-1), compared
+with the Benyahia-O'Neill correlation eps = 0.390 + 1.740 / (D/d + 1.140)^2 within 0.02 for D/d >= 7.
+
+Which region: the correlation is the mean porosity of a long packed bed, measured (in the experiments it was fitted
+to) by filling the bed's whole volume, so it includes the loose layer at the wall: that is what makes it depend on
+D/d. We therefore measure over the whole cross-section (scenario wall_effect_mono: measurement.wall_exclusion_m = 0)
+and leave out only the 2 diameters at the floor and below the free surface, whose layering a long bed does not have
+(the correlation has no height in it). Excluding the wall region instead would measure the core, which the
+correlation's D/d dependence does not describe.
+
+The sweep changes only container.diameter_m and fill.count (same bed depth: 8 d quick, 16 d full); each point is a
+variant of scenarios/wall_effect_mono.yaml named wall_effect_mono_Dd<ratio>.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from vtap_validate import correlations as corr
+from vtap_validate.checks import plotting
+from vtap_validate.comparison import band, compare
+from vtap_validate.registry import FULL, QUICK, Check, Context, Outcome
+from vtap_validate.run_cache import variant
+
+BASE = "wall_effect_mono"
+RATIOS = {QUICK: (4, 7, 10, 13), FULL: (4, 5, 6, 7, 8, 10, 13, 16, 20, 25)}
+DEPTH_D = {QUICK: 8.0, FULL: 16.0}   # bed depth in grain diameters
+MIN_RATIO = 7                        # the check's domain (the issue: D/d >= 7)
+TOLERANCE = 0.02                     # the issue's tolerance on the packing fraction
+
+
+def sweep(ctx: Context, mode: str):
+    base = ctx.scenario(BASE)
+    d = base.psd.mean_diameter_m
+    out = []
+    for ratio in RATIOS[mode]:
+        count = int(round(0.9 * ratio**2 * DEPTH_D[mode]))  # phi ~ 0.6 of a bed DEPTH_D d deep: 1.5 phi (D/d)^2 h/d
+        height = max(base.container.height_m, 4.0 * DEPTH_D[mode] * d)
+        s = variant(base, f"{BASE}_Dd{ratio}", {"container.diameter_m": ratio * d, "fill.count": count,
+                                                "container.height_m": height})
+        out.append((ratio, s))
+    return out
+
+
+def run(ctx: Context) -> Outcome:
+    outcome = Outcome()
+    points = []
+    for ratio, s in sweep(ctx, ctx.mode):
+        rec = ctx.cache.run(s)
+        points.append((ratio, rec["pour"]["particle_count"], rec["pour"]["bulk_packing_fraction"],
+                       rec["pour"]["apparent_packing_fraction"]))
+    rows = []
+    for ratio, n, phi, apparent in points:
+        expected = float(corr.benyahia_oneill_packing(ratio))
+        rows.append((f"{ratio}", f"{n}", f"{phi:.4f}", f"{expected:.4f}", f"{phi - expected:+.4f}", f"{apparent:.4f}"))
+        if ratio >= MIN_RATIO:
+            outcome.comparisons.append(compare(f"poured packing (whole cross-section) at D/d = {ratio}", phi,
+                                               band(expected, TOLERANCE, "Benyahia & O'Neill 2005")))
+    outcome.tables.append(("Poured packing fraction vs D/d (whole cross-section, 2 d off floor and surface)",
+                           ("D/d", "grains", "measured", "Benyahia-O'Neill", "difference", "apparent (instrument)"),
+                           rows))
+    outcome.notes.append(corr.BENYAHIA_ONEILL)
+    fig, ax = plotting.figure()
+    x = np.linspace(3.0, max(r for r, *_ in points) + 2.0, 200)
+    y = corr.benyahia_oneill_packing(x)
+    ax.plot(x, y, "k-", label="Benyahia & O'Neill (2005)")
+    ax.fill_between(x, y - TOLERANCE, y + TOLERANCE, color="0.85", label="± 0.02")
+    ax.axvline(MIN_RATIO, color="0.6", ls=":", lw=1)
+    ax.plot([p[0] for p in points], [p[2] for p in points], "o", color="tab:blue", label="vtap: whole section")
+    ax.plot([p[0] for p in points], [p[3] for p in points], "s", mfc="none", color="tab:orange",
+            label="vtap: apparent (mass / πR²h)")
+    ax.set_xlabel("cylinder / grain diameter D/d")
+    ax.set_ylabel("packing fraction")
+    ax.set_title(f"Wall effect, poured equal spheres ({ctx.mode})")
+    ax.legend(loc="lower right", fontsize=8)
+    outcome.plots.append(plotting.save(fig, ctx.out_dir / "wall_effect.png"))
+    return outcome
+
+
+CHECK = Check("wall_effect", "Poured packing vs D/d (Benyahia-O'Neill)", (QUICK, FULL), run, __doc__ or "")

@@ -1,0 +1,115 @@
+"""Headless runs of scenarios for the checks, cached on disk: the same scenario and engine give the same run.
+
+A run is vtap_bringup.headless_run.run_headless (the node set's steps without ROS). Its figures are stored as JSON
+in the cache directory under <scenario name>-<key>.json, key = sha256 of the scenario's normal form and the engine
+version, so a second `vtap validate` (or the docs) reuses it and any change of scenario or engine runs it again.
+Several checks share runs (the USP curves serve the compaction, intensity and flowability checks).
+"""
+from __future__ import annotations
+
+import copy
+import hashlib
+import json
+import pathlib
+import sys
+import time
+from typing import Any, Dict, Mapping, Optional, TextIO
+
+import vtap_scenario
+from vtap_scenario import Scenario
+
+REPO_SCENARIOS = "scenarios"
+
+
+def engine_version() -> str:
+    import vtap_engine
+
+    return str(vtap_engine.__version__)
+
+
+def run_key(scenario: Scenario) -> str:
+    text = scenario.to_yaml() + "\nengine " + engine_version()
+    return hashlib.sha256(text.encode("utf-8")).hexdigest()[:16]
+
+
+def variant(scenario: Scenario, name: str, changes: Mapping[str, Any]) -> Scenario:
+    """The scenario with dotted-path changes ({"container.diameter_m": 0.014, ...}) under a new name, validated."""
+    data = copy.deepcopy(scenario.to_dict())
+    for path, value in changes.items():
+        node = data
+        keys = path.split(".")
+        for k in keys[:-1]:
+            node = node[k]
+        node[keys[-1]] = value
+    if "fill.mass_kg" in changes:
+        data["fill"]["count"] = None
+    if "fill.count" in changes:
+        data["fill"]["mass_kg"] = None
+    data["name"] = name
+    return vtap_scenario.from_mapping(data)
+
+
+class RunCache:
+    """run(scenario) -> the run's record (a dict: vtap_bringup.headless_run.HeadlessResult.to_dict() plus the
+    engine version, wall time and the largest overlap of the settled bed)."""
+
+    def __init__(self, directory: pathlib.Path, stream: Optional[TextIO] = None, threads: int = 1,
+                 reuse: bool = True) -> None:
+        self.directory = pathlib.Path(directory)
+        self.stream = stream if stream is not None else sys.stderr
+        self.threads = int(threads)
+        self.reuse = reuse
+        self._memory: Dict[str, Dict[str, Any]] = {}
+
+    def path_for(self, scenario: Scenario) -> pathlib.Path:
+        return self.directory / f"{scenario.name}-{run_key(scenario)}.json"
+
+    def cached(self, scenario: Scenario) -> Optional[Dict[str, Any]]:
+        path = self.path_for(scenario)
+        if path.name in self._memory:
+            return self._memory[path.name]
+        if self.reuse and path.is_file():
+            record = json.loads(path.read_text(encoding="utf-8"))
+            self._memory[path.name] = record
+            return record
+        return None
+
+    def run(self, scenario: Scenario) -> Dict[str, Any]:
+        record = self.cached(scenario)
+        if record is not None:
+            print(f"vtap validate: {scenario.name}: reusing {self.path_for(scenario)}", file=self.stream, flush=True)
+            return record
+        record = self._run(scenario)
+        path = self.path_for(scenario)
+        self.directory.mkdir(parents=True, exist_ok=True)
+        path.write_text(json.dumps(record, indent=1) + "\n", encoding="utf-8")
+        self._memory[path.name] = record
+        return record
+
+    def _run(self, scenario: Scenario) -> Dict[str, Any]:
+        from vtap_bringup.headless_run import pour, run_taps, summarise
+        from vtap_bringup.progress import TapProgress
+        from vtap_sim.experiment import Experiment
+
+        started = time.monotonic()
+        exp = Experiment(scenario, threads=self.threads)
+        print(f"vtap validate: {scenario.name}: pouring ...", file=self.stream, flush=True)
+        poured = pour(exp)
+        overlap_poured = float(exp.diagnostics().get("max_overlap_ratio", float("nan")))
+        print(f"vtap validate: {scenario.name}: {poured.message}; {poured.state.particle_count} grains, "
+              f"apparent packing {poured.state.apparent_packing_fraction:.4f} "
+              f"({time.monotonic() - started:.0f} s)", file=self.stream, flush=True)
+        taps = None
+        if not scenario.pour_only:
+            with TapProgress(int(scenario.tap.schedule[-1]), stream=self.stream) as progress:
+                taps = run_taps(exp, progress=progress.update)
+        result = summarise(scenario, poured, taps)
+        record = result.to_dict()
+        record["engine_version"] = engine_version()
+        record["wall_time_s"] = time.monotonic() - started
+        record["max_overlap_ratio_poured"] = overlap_poured
+        record["max_overlap_ratio_end"] = float(exp.diagnostics().get("max_overlap_ratio", float("nan")))
+        record["scenario_yaml"] = scenario.to_yaml()
+        print(f"vtap validate: {scenario.name}: done in {record['wall_time_s']:.0f} s ({result.program_message})",
+              file=self.stream, flush=True)
+        return record

@@ -1,0 +1,58 @@
+# blend_58_28_14_narrow — Farris's 58:28:14 tri-modal mass ratio, narrow fractions, poured and tapped (scaled).
+#
+# Source: the paper, section 1: 'tri-modal distributions with a size ratio of approximately 35:5:1 and a weight
+# ratio of 70:20:10 have to be used to get high tap densities'; 'quite broad distributions [of each fraction] lead
+# to much more favourable results' than nearly discrete ones; Farris's theory predicts 58:28:14.
+#
+# Scaled: 35:5:1 cannot be simulated in minutes (a 35 mm coarse grain needs hundreds of thousands of 1 mm fines
+# around it), so the size ratio is compressed to 7:2.5:1 (7, 2.5, 1 mm: the ratios of the paper's case 5 family) in
+# a 36 mm cylinder; this keeps the order of the fractions and the mass ratios, not the size ratio.
+#
+# Mass 30 g of glass spheres, poured, then 4 taps on the paper's 3 mm / 4 Hz machine (readings after 1, 2, 4).
+#
+# Material: glass-like spheres (2500 kg/m^3, restitution 0.5, friction 0.5) with Young's modulus softened to 5e6 Pa
+# for a usable time step (as scenarios/tiny.yaml; static overlaps stay well below 1 % of a radius, the engine stops
+# a run whose overlap exceeds 10 %, and vtap validate records the largest overlap of the settled bed).
+#
+# What to expect: tens of minutes here (the 1 mm fines set the time step; vtap validate --full runs it). The paper
+# expects 70:20:10 above 58:28:14 and broad above narrow fractions, and every blend above the monomodal reference
+# blend_monomodal; at this compressed size ratio the differences may be small: the figures are in docs/validation.md
+# (no pass/fail check is attached).
+name: blend_58_28_14_narrow
+description: >-
+  Blend (scaled): Farris's 58:28:14 tri-modal mass ratio, narrow fractions; sizes 7 / 2.5 / 1 mm in a 36 mm cylinder, 4 taps at 3 mm / 4 Hz.
+seed: 53
+materials:
+  glass_soft:          # glass density and friction; E softened to 5e6 Pa (see the header)
+    density_kgpm3: 2500.0
+    youngs_modulus_pa: 5.0e+6
+    poisson_ratio: 0.3
+    restitution: 0.5
+    friction: 0.5
+container:
+  diameter_m: 0.036
+  height_m: 0.12
+  material: glass_soft
+psd:
+  kind: multimodal
+  diameters_m: [7.0e-3, 2.5e-3, 1.0e-3]
+  mass_fractions: [0.58, 0.28, 0.14]
+  relative_std: 0.02
+fill:
+  material: glass_soft
+  mass_kg: 0.03
+  settle:
+    kinetic_energy_per_grain_j: 1.0e-9
+    min_time_s: 0.1
+    max_time_s: 3.0
+tap:
+  profile: paper_3mm_4hz
+  schedule: [1, 2, 4]
+  extension_taps: 0
+  max_taps: 4
+measurement:
+  wall_exclusion_m: 4.0e-3
+  bottom_exclusion_m: 7.0e-3
+  surface_exclusion_m: 7.0e-3
+time_step:
+  critical_fraction: 1.0

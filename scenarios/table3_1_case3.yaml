@@ -1,0 +1,54 @@
+# table3_1_case3 — the paper's Table 3-1 case 3 at full size: 4 mm spheres in a 100 mm cylinder, about 14k grains, tapped.
+#
+# Source: Ferrez, Pournin, Liebling, Mathieu, Folly, Bircher, 'Simulation of grain behaviour for explosive
+# formulations' (EPFL / Swiss Defence Procurement Agency), Table 3-1: case 3, final density 60.91 % (vibration:
+# yes). a 0.5 % spread (+/- 1 % cut) keeps the bed from crystallising; the paper's material parameters are not
+# given. The paper does not give the number of taps; its snapshots of cases 2-4 at t = 1.30 s and 1.95 s of
+# simulated time suggest a few seconds of tapping on the 3 mm / 4 Hz machine, so the full case reads after 4, 8 and
+# 12 taps (3 s).
+#
+# Material: glass-like spheres (2500 kg/m^3, restitution 0.5, friction 0.5) with Young's modulus softened to 5e6 Pa
+# for a usable time step (as scenarios/tiny.yaml; static overlaps stay well below 1 % of a radius, the engine stops
+# a run whose overlap exceeds 10 %, and vtap validate records the largest overlap of the settled bed).
+#
+# What to expect: hours on a 2-core machine (vtap validate --full runs it; --quick uses table3_1_case3_scaled). The
+# paper reports 60.91 %; our figure is the bulk packing fraction after the last tap (away from the wall, floor and
+# surface), compared in docs/validation.md.
+name: table3_1_case3
+description: >-
+  Table 3-1 case 3 (full size): 4 mm spheres in a 100 mm cylinder, about 14k grains, tapped; paper: 60.91 %.
+seed: 33
+materials:
+  glass_soft:          # glass density and friction; E softened to 5e6 Pa (see the header)
+    density_kgpm3: 2500.0
+    youngs_modulus_pa: 5.0e+6
+    poisson_ratio: 0.3
+    restitution: 0.5
+    friction: 0.5
+container:
+  diameter_m: 0.1
+  height_m: 0.4
+  material: glass_soft
+psd:
+  kind: normal
+  mean_m: 4.0e-3
+  std_m: 0.02e-3
+  min_m: 3.96e-3
+  max_m: 4.04e-3
+fill:
+  material: glass_soft
+  count: 14000
+  settle:
+    kinetic_energy_per_grain_j: 1.0e-9
+    min_time_s: 0.1
+    max_time_s: 3.0
+tap:
+  profile: paper_3mm_4hz
+  schedule: [4, 8, 12]
+  extension_taps: 0
+  max_taps: 12
+time_step:
+  critical_fraction: 1.0
+outputs:
+  particle_publish_period_s: 0.05
+  metrics_period_s: 0.1

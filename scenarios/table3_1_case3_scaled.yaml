@@ -1,0 +1,52 @@
+# table3_1_case3_scaled — the paper's Table 3-1 case 3, scaled down to minutes: 4 mm spheres.
+#
+# Source: Ferrez, Pournin, Liebling, Mathieu, Folly, Bircher, 'Simulation of grain behaviour for explosive
+# formulations' (EPFL / Swiss Defence Procurement Agency), Table 3-1: case 3 (60.91 %). Scaled: the same grains,
+# machine and material as table3_1_case3, but a 40 mm cylinder (D/d = 10 instead of 25) holding 480 grains (a bed
+# about 8 mean diameters deep) and readings after 1, 2 and 4 taps (1 s of tapping) instead of 4, 8 and 12.
+#
+# Material: glass-like spheres (2500 kg/m^3, restitution 0.5, friction 0.5) with Young's modulus softened to 5e6 Pa
+# for a usable time step (as scenarios/tiny.yaml; static overlaps stay well below 1 % of a radius, the engine stops
+# a run whose overlap exceeds 10 %, and vtap validate records the largest overlap of the settled bed).
+#
+# What to expect: a few minutes here. The narrower cylinder costs packing at the wall and the shallow bed leaves
+# less bulk to measure, and fewer taps compact less, so expect the bulk packing fraction to stay below the paper's
+# 60.91 % (vtap validate --quick compares and says by how much).
+name: table3_1_case3_scaled
+description: >-
+  Table 3-1 case 3 (scaled): 4 mm spheres; paper: 60.91 %.
+seed: 33
+materials:
+  glass_soft:          # glass density and friction; E softened to 5e6 Pa (see the header)
+    density_kgpm3: 2500.0
+    youngs_modulus_pa: 5.0e+6
+    poisson_ratio: 0.3
+    restitution: 0.5
+    friction: 0.5
+container:
+  diameter_m: 0.04
+  height_m: 0.1
+  material: glass_soft
+psd:
+  kind: normal
+  mean_m: 4.0e-3
+  std_m: 0.02e-3
+  min_m: 3.96e-3
+  max_m: 4.04e-3
+fill:
+  material: glass_soft
+  count: 480
+  settle:
+    kinetic_energy_per_grain_j: 1.0e-9
+    min_time_s: 0.1
+    max_time_s: 2.0
+tap:
+  profile: paper_3mm_4hz
+  schedule: [1, 2, 4]
+  extension_taps: 0
+  max_taps: 4
+time_step:
+  critical_fraction: 1.0
+outputs:
+  particle_publish_period_s: 0.05
+  metrics_period_s: 0.1

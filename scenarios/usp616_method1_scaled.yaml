@@ -1,0 +1,60 @@
+# usp616_method1_scaled — USP <616> method 1 (14 +/- 2 mm drop), scaled down to minutes: 4 mm spheres in a 32 mm cylinder.
+#
+# Source: USP <616> 'Bulk density and tapped density of powders' (harmonised with Ph. Eur. 2.9.34 and JP 3.01)
+# (readings untapped, after 10, 500, 1250 taps, extension by 1250 taps while readings differ by more than 2 %).
+#
+# Scaled: the same drop (14 mm) and material as usp616_method1, but 4 mm spheres instead of 2 mm (twice the time
+# step) in a 32 mm cylinder (D/d = 8) holding 460 grains (a bed 8 diameters deep), the schedule divided by about 60
+# (readings after 1, 8 and 20 taps, extension by 10 taps at 2 %, at most 40), and the tap rate raised from 300 to
+# 360 taps/min (6 Hz, lift 0.45 of the cycle) so that a tap costs less simulated time; the dwell after each impact
+# stays above 35 ms, longer than the bed takes to come to rest.
+#
+# Material: glass-like spheres (2500 kg/m^3, restitution 0.5, friction 0.5) with Young's modulus softened to 5e6 Pa
+# for a usable time step (as scenarios/tiny.yaml; static overlaps stay well below 1 % of a radius, the engine stops
+# a run whose overlap exceeds 10 %, and vtap validate records the largest overlap of the settled bed).
+#
+# What to expect: several minutes here. Spheres compact by a few percent at most: a Hausner ratio below 1.11
+# ('excellent'). vtap validate fits the compaction laws to this curve and compares the two methods.
+name: usp616_method1_scaled
+description: >-
+  USP <616> method1 scaled: 14 mm drop at 6 Hz, 460 spheres of 4 mm in a 32 mm cylinder, readings after 1, 8, 20 taps (+10 while > 2 %).
+seed: 44
+materials:
+  glass_soft:          # glass density and friction; E softened to 5e6 Pa (see the header)
+    density_kgpm3: 2500.0
+    youngs_modulus_pa: 5.0e+6
+    poisson_ratio: 0.3
+    restitution: 0.5
+    friction: 0.5
+container:
+  diameter_m: 0.032
+  height_m: 0.14
+  material: glass_soft
+psd:
+  kind: normal
+  mean_m: 4.0e-3
+  std_m: 0.02e-3
+  min_m: 3.96e-3
+  max_m: 4.04e-3
+fill:
+  material: glass_soft
+  count: 460
+  settle:
+    kinetic_energy_per_grain_j: 1.0e-9
+    min_time_s: 0.1
+    max_time_s: 2.0
+tap:
+  profile: custom
+  amplitude_m: 0.014
+  frequency_hz: 6.0
+  lift_shape: cosine
+  lift_fraction: 0.45
+  schedule: [1, 8, 20]
+  extension_taps: 10
+  extension_tolerance_percent: 2.0
+  max_taps: 40
+time_step:
+  critical_fraction: 1.0
+outputs:
+  particle_publish_period_s: 0.05
+  metrics_period_s: 0.1

@@ -1,0 +1,60 @@
+# wall_effect_mono — poured monodisperse spheres at D/d = 10: the base of the wall-effect sweep (Figure 3-1).
+#
+# Source: the paper's Figure 3-1 (density of a packing of equal spheres against the cylinder diameter) and the
+# Benyahia & O'Neill (2005) correlation for randomly packed beds of spheres, eps = 0.390 + 1.740 / (D/d + 1.140)^2
+# (packing fraction 1 - eps).
+#
+# 2 mm spheres (a 1 % spread keeps them from crystallising) poured into a 20 mm cylinder, a bed 8 diameters deep, no
+# taps. vtap validate sweeps D/d by changing container.diameter_m and fill.count (same bed depth); this file is one
+# point of it and runs on its own with vtap run.
+#
+# Measured as the correlation defines porosity: over the whole cross-section, wall region included
+# (measurement.wall_exclusion_m: 0), but 2 diameters away from the floor and the free surface, whose layering the
+# correlation (long beds) does not contain.
+#
+# Material: glass-like spheres (2500 kg/m^3, restitution 0.5, friction 0.5) with Young's modulus softened to 5e6 Pa
+# for a usable time step (as scenarios/tiny.yaml; static overlaps stay well below 1 % of a radius, the engine stops
+# a run whose overlap exceeds 10 %, and vtap validate records the largest overlap of the settled bed).
+#
+# What to expect: a minute or two here; a whole-section packing fraction near 0.57-0.59, which the correlation puts
+# at 0.596 for D/d = 10.
+name: wall_effect_mono
+description: >-
+  Poured 2 mm spheres in a 20 mm cylinder (D/d = 10), bed 8 d deep, no taps; packing over the whole cross-section.
+seed: 21
+materials:
+  glass_soft:          # glass density and friction; E softened to 5e6 Pa (see the header)
+    density_kgpm3: 2500.0
+    youngs_modulus_pa: 5.0e+6
+    poisson_ratio: 0.3
+    restitution: 0.5
+    friction: 0.5
+container:
+  diameter_m: 0.02
+  height_m: 0.08
+  material: glass_soft
+psd:
+  kind: normal
+  mean_m: 2.0e-3
+  std_m: 0.02e-3
+  min_m: 1.96e-3
+  max_m: 2.04e-3
+fill:
+  material: glass_soft
+  count: 720
+  settle:
+    kinetic_energy_per_grain_j: 1.0e-9
+    min_time_s: 0.1
+    max_time_s: 2.0
+tap:
+  schedule: []
+  extension_taps: 0
+measurement:
+  wall_exclusion_m: 0.0
+  bottom_exclusion_m: 4.0e-3
+  surface_exclusion_m: 4.0e-3
+time_step:
+  critical_fraction: 1.0
+outputs:
+  particle_publish_period_s: 0.05
+  metrics_period_s: 0.1

@@ -1,0 +1,118 @@
+"""The validation suite's logic and a quick physics check on a tiny bed (the full suite is `vtap validate`).
+
+- comparison logic: a figure outside its tolerance (or a missing one) fails, inside passes, the line says it all;
+- the registry: the built-in checks, the hourglass plug-in point, unknown names refused;
+- the suite: a failing check makes the exit status 1, a passing one 0, and validation.md / results.json are written;
+- physics on a real tiny bed (scenarios/tiny.yaml: 120 grains, 4-6 taps, ~10 s): the tapped bed never exceeds random
+  close packing and its Hausner ratio is in the 'excellent' class, the same comparisons the full checks make.
+"""
+import json
+import math
+import pathlib
+import subprocess
+import sys
+
+import pytest
+
+import vtap_scenario
+from vtap_bringup.headless_run import run_headless
+from vtap_validate import correlations as corr
+from vtap_validate import registry, suite
+from vtap_validate.comparison import at_least, at_most, band, compare, in_range
+from vtap_validate.registry import Check, Outcome
+
+REPO = pathlib.Path(__file__).resolve().parent.parent
+VTAP = pathlib.Path(sys.prefix) / "bin" / "vtap"
+
+
+def test_a_measurement_outside_the_tolerance_fails_and_inside_passes():
+    e = band(0.596, 0.02, "Benyahia & O'Neill 2005")
+    assert compare("phi", 0.60, e).passed
+    assert compare("phi", 0.576, e).passed and compare("phi", 0.616, e).passed  # the edges belong to the band
+    assert not compare("phi", 0.5759, e).passed and not compare("phi", 0.6161, e).passed
+    line = compare("phi at D/d = 10", 0.55, e).line()
+    assert "measured 0.5500" in line and "0.5960 +/- 0.0200" in line and "Benyahia" in line and line.endswith("FAIL")
+
+
+def test_missing_figures_fail_and_bounds_are_one_sided():
+    assert not compare("x", math.nan, in_range(0.63, 0.65, "RCP")).passed
+    assert not compare("x", None, at_most(0.65, "RCP")).passed
+    assert compare("x", 0.651, at_most(0.65, "RCP")).status == "FAIL"
+    assert compare("x", -1e9, at_most(0.65, "RCP")).passed
+    assert compare("x", 0.0, at_least(0.0, "s")).passed and not compare("x", -1e-9, at_least(0.0, "s")).passed
+    with pytest.raises(ValueError):
+        in_range(0.65, 0.63, "bad")
+    with pytest.raises(ValueError):
+        band(0.6, -0.01, "bad")
+
+
+def test_benyahia_oneill_values():
+    # eps = 0.390 + 1.740 / (D/d + 1.140)^2: 0.40402 at D/d = 10, -> 0.390 for an infinite bed
+    assert corr.benyahia_oneill_porosity(10.0) == pytest.approx(0.390 + 1.740 / 11.14**2)
+    assert corr.benyahia_oneill_packing(1e9) == pytest.approx(0.61)
+
+
+def test_registry_lists_the_checks_and_the_plugin_point():
+    checks, notes = registry.checks_for("quick")
+    names = [c.name for c in checks]
+    assert names[:5] == ["wall_effect", "random_close_packing", "compaction_law", "flowability", "table_3_1"]
+    assert "vtap_hourglass.validation" in registry.PLUGIN_MODULES
+    if not any(c.name.startswith("hourglass") for c in checks):
+        assert any("vtap_hourglass" in n for n in notes)
+    table = next(c for c in checks if c.name == "table_3_1")
+    assert not table.decides("quick") and table.decides("full")
+    with pytest.raises(ValueError, match="no_such_check"):
+        registry.checks_for("quick", ["no_such_check"])
+    with pytest.raises(ValueError, match="mode"):
+        registry.checks_for("fast")
+
+
+def _fixed_check(name: str, measured: float) -> Check:
+    def run(ctx):
+        return Outcome(comparisons=[compare("figure", measured, band(1.0, 0.1, "test"))])
+    return Check(name, f"{name} check", ("quick",), run)
+
+
+def test_the_suite_exits_non_zero_when_a_check_fails(tmp_path, monkeypatch, capsys):
+    monkeypatch.setattr(registry, "builtin_checks", lambda: [_fixed_check("good", 1.05), _fixed_check("bad", 1.2)])
+    status, results = suite.run_suite("quick", tmp_path / "out", REPO / "scenarios", tmp_path / "cache")
+    assert status == 1 and [o.passed for _, o in results] == [True, False]
+    printed = capsys.readouterr().out
+    assert "measured 1.2000 vs expected 1.0000 +/- 0.1000 (test): FAIL" in printed and "FAILED: bad" in printed
+    summary = json.loads((tmp_path / "out" / "results.json").read_text())
+    assert summary["failed"] == ["bad"]
+    md = (tmp_path / "out" / "validation.md").read_text()
+    assert "| bad | bad check | FAIL |" in md and "| good | good check | PASS |" in md
+    monkeypatch.setattr(registry, "builtin_checks", lambda: [_fixed_check("good", 1.05)])
+    status, _ = suite.run_suite("quick", tmp_path / "out2", REPO / "scenarios", tmp_path / "cache")
+    assert status == 0
+
+
+def test_vtap_validate_refuses_bad_arguments():
+    done = subprocess.run([str(VTAP), "validate", "--quick", "--check", "nope", "-o", "/tmp/vtap-validate-nope"],
+                          cwd=REPO, capture_output=True, text=True, timeout=60)
+    assert done.returncode == 2 and "--check nope" in done.stderr
+    done = subprocess.run([str(VTAP), "validate", "--quick", "--full"], cwd=REPO, capture_output=True, text=True,
+                          timeout=60)
+    assert done.returncode == 2 and "not allowed with" in done.stderr
+
+
+@pytest.fixture(scope="module")
+def tiny_run():
+    return run_headless(vtap_scenario.load_file(REPO / "scenarios" / "tiny.yaml")).to_dict()
+
+
+def test_a_tiny_tapped_bed_never_exceeds_random_close_packing(tiny_run):
+    # 120 grains 2-3 deep: only the bound is physics here (no random packing of spheres is denser than 0.65 without
+    # order; a bed this shallow is far looser), plus the sign of the compaction
+    bulk = tiny_run["taps"]["bulk_packing_fraction"]
+    assert compare("largest bulk packing", max(bulk), at_most(corr.RCP_HIGH, corr.RCP_SOURCE)).passed, bulk
+    apparent = tiny_run["taps"]["packing_fraction"]
+    assert compare("compaction", apparent[-1] - apparent[0], at_least(0.0, "taps densify")).passed, apparent
+
+
+def test_a_tiny_tapped_bed_of_spheres_flows_excellent(tiny_run):
+    r = tiny_run["report"]
+    c = compare("Hausner ratio", r["hausner_ratio"], in_range(1.0, corr.EXCELLENT_HAUSNER_MAX, corr.USP_1174))
+    assert c.passed, c.line()
+    assert r["flowability_class"] == "excellent"
