@@ -27,7 +27,7 @@ ENGINE_SOURCES    := $(shell find engine/CMakeLists.txt engine/pyproject.toml en
 PACKAGE_DIRS      := $(sort $(dir $(wildcard packages/*/setup.py)))
 PACKAGE_SOURCES   := $(shell find packages -type f -not -name '*.pyc' -not -path '*.egg-info*' -not -path '*/build/*')
 
-.PHONY: help setup demo test test-all env bench clean distclean
+.PHONY: help setup demo test test-all validate validate-full env bench clean distclean
 
 help:
 	@echo "make demo    run the default experiment (sets everything up first)"
@@ -36,6 +36,8 @@ help:
 	@echo "make env     a shell with the venv active (python -c 'import rclpy, vtap_interfaces.msg' works)"
 	@echo "make bench   engine micro-benchmarks (prints figures)"
 	@echo "make test-all  tests including the slow ones"
+	@echo "make validate  the quick validation suite (scaled scenarios, minutes); writes docs/validation.md"
+	@echo "make validate-full  the full-size validation (hours); writes runs/validate-full/validation.md"
 
 setup: $(STAMPS)/packages
 
@@ -92,6 +94,13 @@ test: setup
 test-all: setup
 	ctest --test-dir build/engine --output-on-failure -j $(JOBS)
 	$(PY) -m pytest -m "slow or not slow"
+
+# The validation suite against published results (vtap_validate): docs/validation.md and its plots, regenerated.
+validate: setup
+	nice -n 10 $(VENV)/bin/vtap validate --quick -o docs/validation --markdown docs/validation.md
+
+validate-full: setup
+	nice -n 10 $(VENV)/bin/vtap validate --full -o runs/validate-full
 
 bench: setup
 	$(PY) engine/bench/bench_engine.py

@@ -68,10 +68,11 @@ class Check:
 
 
 def builtin_checks() -> List[Check]:
-    from vtap_validate.checks import (compaction_law, flowability, random_close_packing, table_3_1,
+    from vtap_validate.checks import (blends, compaction_law, flowability, random_close_packing, table_3_1,
                                       wall_effect)
 
-    return [wall_effect.CHECK, random_close_packing.CHECK, compaction_law.CHECK, flowability.CHECK, table_3_1.CHECK]
+    return [wall_effect.CHECK, random_close_packing.CHECK, compaction_law.CHECK, flowability.CHECK, table_3_1.CHECK,
+            blends.CHECK]
 
 
 def plugin_checks() -> Tuple[List[Check], List[str]]:

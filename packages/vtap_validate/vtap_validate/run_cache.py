@@ -49,6 +49,28 @@ def variant(scenario: Scenario, name: str, changes: Mapping[str, Any]) -> Scenar
     return vtap_scenario.from_mapping(data)
 
 
+CORE_WALL_GAP_D = 2.0  # the core: this many mean diameters away from the wall (the scenarios' default exclusion)
+
+
+def core_packing_fraction(exp) -> float:
+    """Exact packing of the bed's core now: CORE_WALL_GAP_D mean diameters off the wall, the scenario's floor and
+    surface gaps (whatever the scenario's own wall exclusion), so a whole-section measurement can be set beside it."""
+    from vtap_engine import measure
+
+    w, m = exp.world, exp.scenario.measurement
+    if not w.n_particles:
+        return float("nan")
+    base = exp.container_z_m
+    level = measure.free_surface_level_m(w.positions, w.radii, exp.radius_m, base_z_m=base)
+    try:
+        return measure.bulk_packing_fraction(w.positions, w.radii, exp.radius_m,
+                                             wall_gap_m=CORE_WALL_GAP_D * exp.scenario.psd.mean_diameter_m,
+                                             bottom_gap_m=m.bottom_exclusion_m, top_gap_m=m.surface_exclusion_m,
+                                             free_surface_z_m=level, base_z_m=base)
+    except ValueError:  # a bed shallower than its floor + surface gaps
+        return float("nan")
+
+
 class RunCache:
     """run(scenario) -> the run's record (a dict: vtap_bringup.headless_run.HeadlessResult.to_dict() plus the
     engine version, wall time and the largest overlap of the settled bed)."""
@@ -96,6 +118,7 @@ class RunCache:
         print(f"vtap validate: {scenario.name}: pouring ...", file=self.stream, flush=True)
         poured = pour(exp)
         overlap_poured = float(exp.diagnostics().get("max_overlap_ratio", float("nan")))
+        core_poured = core_packing_fraction(exp)
         print(f"vtap validate: {scenario.name}: {poured.message}; {poured.state.particle_count} grains, "
               f"apparent packing {poured.state.apparent_packing_fraction:.4f} "
               f"({time.monotonic() - started:.0f} s)", file=self.stream, flush=True)
@@ -107,6 +130,7 @@ class RunCache:
         record = result.to_dict()
         record["engine_version"] = engine_version()
         record["wall_time_s"] = time.monotonic() - started
+        record["pour"]["core_packing_fraction"] = core_poured
         record["max_overlap_ratio_poured"] = overlap_poured
         record["max_overlap_ratio_end"] = float(exp.diagnostics().get("max_overlap_ratio", float("nan")))
         record["scenario_yaml"] = scenario.to_yaml()

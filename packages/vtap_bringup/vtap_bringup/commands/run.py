@@ -2,7 +2,8 @@
 
 load scenario -> pour (the bulk reading) -> RunTaps with the scenario's program (a progress bar of taps and
 density) -> report JSON + readable summary in --out (default runs/<name>-<time>/). Starts the node set itself
-(supervised, separate processes) unless it is already running (or --no-start).
+(supervised, separate processes) unless it is already running (or --no-start). A pour-only scenario
+(tap.schedule: []) ends after the pour: report.json and summary.txt hold the bulk reading, no plots.
 
 Records by default: the recorder of the node set writes the bag <out>/<run id>/ (rosbag2 layout, MCAP; run id =
 the name of the output directory) from the loaded scenario to the end of the tap program, with the normalised

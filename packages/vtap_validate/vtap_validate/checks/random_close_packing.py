@@ -3,9 +3,9 @@
 Measured: the exact bulk packing fraction after every tap (away from the wall, floor and surface by 2 diameters:
 the bed's interior, the packing RCP refers to) of the tapped monodisperse runs: both USP methods and the paper's
 4 mm cases 3 and 4. Compared: no reading above 0.65 (a random packing of equal spheres cannot be denser without
-crystallising); the bed compacts (last reading above the poured one); and the asymptote of the stretched
-exponential fitted to that curve lies in 0.63-0.65. Short (quick) programs pin the asymptote down poorly: the fit
-may fail to reach the band, which is then reported, not hidden.
+crystallising); the bed compacts (last reading above the poured one); and, for programs of at least 10 taps, the
+asymptote of the stretched exponential fitted to that curve lies in 0.63-0.65. Short (quick) programs pin the
+asymptote down poorly: the fit may miss the band, which is then reported, not hidden.
 """
 from __future__ import annotations
 
@@ -18,6 +18,7 @@ from vtap_validate.checks.tap_runs import curve, scenario_name, usp_runs
 from vtap_validate.comparison import at_least, at_most, compare, in_range
 from vtap_validate.registry import FULL, QUICK, Check, Context, Outcome
 
+MIN_TAPS_FOR_ASYMPTOTE = 10  # a 4-parameter law on fewer readings fits anything: no asymptote is claimed from it
 MONO_TABLE_CASES = (("table3_1_case3", "Table 3-1 case 3 (4 mm)"), ("table3_1_case4", "Table 3-1 case 4 (4 mm)"))
 
 
@@ -37,9 +38,10 @@ def run(ctx: Context) -> Outcome:
                                            at_most(corr.RCP_HIGH, corr.RCP_SOURCE.split(" (")[0])))
         outcome.comparisons.append(compare(f"{label}: compaction, last minus poured bulk packing",
                                            float(phi[-1] - phi[0]), at_least(0.0, "tapping densifies a poured bed")))
-        outcome.comparisons.append(compare(f"{label}: asymptote of the bulk packing (stretched exp.)", asymptote,
-                                           in_range(corr.RCP_LOW, corr.RCP_HIGH, "RCP"),
-                                           note=f"± {err:.2g} (1σ)" if fit.ok else fit.message))
+        if n[-1] >= MIN_TAPS_FOR_ASYMPTOTE:
+            outcome.comparisons.append(compare(f"{label}: asymptote of the bulk packing (stretched exp.)", asymptote,
+                                               in_range(corr.RCP_LOW, corr.RCP_HIGH, "RCP"),
+                                               note=f"± {err:.2g} (1σ)" if fit.ok else fit.message))
         rows.append((label, f"{int(n[-1])}", f"{phi[0]:.4f}", f"{phi[-1]:.4f}", f"{phi.max():.4f}",
                      f"{asymptote:.4f} ± {err:.2g}" if fit.ok else "no fit"))
         ax.plot(n, phi, "o-", ms=3, lw=1, label=label)

@@ -13,6 +13,8 @@ variant of scenarios/wall_effect_mono.yaml named wall_effect_mono_Dd<ratio>.
 """
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from vtap_validate import correlations as corr
@@ -47,16 +49,18 @@ def run(ctx: Context) -> Outcome:
     for ratio, s in sweep(ctx, ctx.mode):
         rec = ctx.cache.run(s)
         points.append((ratio, rec["pour"]["particle_count"], rec["pour"]["bulk_packing_fraction"],
-                       rec["pour"]["apparent_packing_fraction"]))
+                       rec["pour"]["apparent_packing_fraction"], rec["pour"].get("core_packing_fraction", math.nan)))
     rows = []
-    for ratio, n, phi, apparent in points:
+    for ratio, n, phi, apparent, core in points:
         expected = float(corr.benyahia_oneill_packing(ratio))
-        rows.append((f"{ratio}", f"{n}", f"{phi:.4f}", f"{expected:.4f}", f"{phi - expected:+.4f}", f"{apparent:.4f}"))
+        rows.append((f"{ratio}", f"{n}", f"{phi:.4f}", f"{expected:.4f}", f"{phi - expected:+.4f}",
+                     "n/a" if math.isnan(core) else f"{core:.4f}", f"{apparent:.4f}"))
         if ratio >= MIN_RATIO:
             outcome.comparisons.append(compare(f"poured packing (whole cross-section) at D/d = {ratio}", phi,
                                                band(expected, TOLERANCE, "Benyahia & O'Neill 2005")))
     outcome.tables.append(("Poured packing fraction vs D/d (whole cross-section, 2 d off floor and surface)",
-                           ("D/d", "grains", "measured", "Benyahia-O'Neill", "difference", "apparent (instrument)"),
+                           ("D/d", "grains", "measured (whole section)", "Benyahia-O'Neill", "difference",
+                            "core (2 d off the wall)", "apparent (instrument)"),
                            rows))
     outcome.notes.append(corr.BENYAHIA_ONEILL)
     fig, ax = plotting.figure()
@@ -68,6 +72,9 @@ def run(ctx: Context) -> Outcome:
     ax.plot([p[0] for p in points], [p[2] for p in points], "o", color="tab:blue", label="vtap: whole section")
     ax.plot([p[0] for p in points], [p[3] for p in points], "s", mfc="none", color="tab:orange",
             label="vtap: apparent (mass / πR²h)")
+    if not all(math.isnan(p[4]) for p in points):
+        ax.plot([p[0] for p in points], [p[4] for p in points], "^", mfc="none", color="tab:green",
+                label="vtap: core (2 d off the wall)")
     ax.set_xlabel("cylinder / grain diameter D/d")
     ax.set_ylabel("packing fraction")
     ax.set_title(f"Wall effect, poured equal spheres ({ctx.mode})")

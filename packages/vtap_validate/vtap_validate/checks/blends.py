@@ -1,0 +1,44 @@
+"""The paper's blend claims (section 1): the tri-modal mass ratio 70:20:10 packs denser than Farris's 58:28:14,
+broad fractions denser than narrow ones, and every blend denser than one size alone.
+
+Runs the scaled blend scenarios (scenarios/blend_*.yaml: sizes 7 / 2.5 / 1 mm, since 35:5:1 is out of reach) and
+compares the bulk packing fraction after the last tap. Full mode only: the 1 mm fines make each blend tens of
+minutes to hours here.
+"""
+from __future__ import annotations
+
+from vtap_validate.checks import plotting
+from vtap_validate.comparison import at_least, compare
+from vtap_validate.registry import FULL, Check, Context, Outcome
+
+BLENDS = (("blend_monomodal", "monomodal 4 mm"), ("blend_58_28_14_narrow", "58:28:14 narrow"),
+          ("blend_70_20_10_narrow", "70:20:10 narrow"), ("blend_70_20_10_broad", "70:20:10 broad"))
+PAPER = "Ferrez et al., section 1"
+
+
+def run(ctx: Context) -> Outcome:
+    outcome = Outcome()
+    phi = {}
+    rows = []
+    for name, label in BLENDS:
+        rec = ctx.cache.run(ctx.scenario(name))
+        phi[name] = rec["taps"]["bulk_packing_fraction"][-1]
+        rows.append((label, name, f"{rec['pour']['particle_count']}", f"{rec['pour']['bulk_packing_fraction']:.4f}",
+                     f"{phi[name]:.4f}"))
+    for better, worse, what in (("blend_70_20_10_narrow", "blend_58_28_14_narrow", "70:20:10 minus 58:28:14"),
+                                ("blend_70_20_10_broad", "blend_70_20_10_narrow", "broad minus narrow 70:20:10"),
+                                ("blend_58_28_14_narrow", "blend_monomodal", "58:28:14 minus monomodal")):
+        outcome.comparisons.append(compare(f"tapped packing, {what}", phi[better] - phi[worse], at_least(0.0, PAPER)))
+    outcome.tables.append(("Blends: bulk packing fraction", ("blend", "scenario", "grains", "poured", "tapped"), rows))
+    fig, ax = plotting.figure(6.0, 3.6)
+    ax.bar(range(len(BLENDS)), [phi[n] for n, _ in BLENDS], color="tab:blue")
+    ax.set_xticks(range(len(BLENDS)), [lbl for _, lbl in BLENDS], fontsize=8)
+    ax.set_ylim(0.5, 0.8)
+    ax.set_ylabel("tapped bulk packing fraction")
+    ax.set_title("Blends (scaled size ratio 7:2.5:1)")
+    outcome.plots.append(plotting.save(fig, ctx.out_dir / "blends.png"))
+    return outcome
+
+
+CHECK = Check("blends", "Tri-modal blends: 70:20:10 vs 58:28:14, broad vs narrow, vs monomodal", (FULL,), run,
+              __doc__ or "")
