@@ -103,11 +103,13 @@ def tiny_run():
 
 
 def test_a_tiny_tapped_bed_never_exceeds_random_close_packing(tiny_run):
-    # 120 grains 2-3 deep: only the bound is physics here (no random packing of spheres is denser than 0.65 without
-    # order; a bed this shallow is far looser), plus the sign of the compaction
-    bulk = tiny_run["taps"]["bulk_packing_fraction"]
-    assert compare("largest bulk packing", max(bulk), at_most(corr.RCP_HIGH, corr.RCP_SOURCE)).passed, bulk
+    # The packing the cylinder reads (solid volume / pi R^2 h, wall and surface voids included) of a tapped random
+    # bed of spheres cannot exceed random close packing: a bound that holds for any bed size, so the tiny bed can
+    # test it. Its "bulk" interior cannot: 2 d off the wall of a 12 mm cylinder leaves a core one grain wide, whose
+    # solid fraction was measured at 0.56-0.67 over these taps (a sample of a few grains, not a packing fraction);
+    # vtap validate's RCP check uses beds with D/d >= 8.
     apparent = tiny_run["taps"]["packing_fraction"]
+    assert compare("largest apparent packing", max(apparent), at_most(corr.RCP_HIGH, corr.RCP_SOURCE)).passed, apparent
     assert compare("compaction", apparent[-1] - apparent[0], at_least(0.0, "taps densify")).passed, apparent
 
 

@@ -8,6 +8,9 @@ and leave out only the 2 diameters at the floor and below the free surface, whos
 (the correlation has no height in it). Excluding the wall region instead would measure the core, which the
 correlation's D/d dependence does not describe.
 
+One extra point, shown but not checked: D/d = 10 with friction 0.1 instead of 0.5 (grains and wall), to show how
+much of a difference from the correlation comes from friction (frictional grains poured gently pack looser).
+
 The sweep changes only container.diameter_m and fill.count (same bed depth: 8 d quick, 16 d full); each point is a
 variant of scenarios/wall_effect_mono.yaml named wall_effect_mono_Dd<ratio>.
 """
@@ -28,6 +31,7 @@ RATIOS = {QUICK: (4, 7, 10, 13), FULL: (4, 5, 6, 7, 8, 10, 13, 16, 20, 25)}
 DEPTH_D = {QUICK: 8.0, FULL: 16.0}   # bed depth in grain diameters
 MIN_RATIO = 7                        # the check's domain (the issue: D/d >= 7)
 TOLERANCE = 0.02                     # the issue's tolerance on the packing fraction
+FRICTION_PROBE, FRICTION_PROBE_RATIO = 0.1, 10  # one extra, unchecked point: friction 0.5 -> 0.1 at D/d = 10
 
 
 def sweep(ctx: Context, mode: str):
@@ -58,6 +62,15 @@ def run(ctx: Context) -> Outcome:
         if ratio >= MIN_RATIO:
             outcome.comparisons.append(compare(f"poured packing (whole cross-section) at D/d = {ratio}", phi,
                                                band(expected, TOLERANCE, "Benyahia & O'Neill 2005")))
+    # how much of the difference is friction: the D/d = 10 point again with nearly frictionless grains and wall
+    ratio, s = next((r, s) for r, s in sweep(ctx, ctx.mode) if r == FRICTION_PROBE_RATIO)
+    probe = variant(s, f"{s.name}_mu{FRICTION_PROBE}", {f"materials.{s.fill.material}.friction": FRICTION_PROBE})
+    rec = ctx.cache.run(probe)
+    phi, core = rec["pour"]["bulk_packing_fraction"], rec["pour"].get("core_packing_fraction", math.nan)
+    expected = float(corr.benyahia_oneill_packing(ratio))
+    rows.append((f"{ratio} (friction {FRICTION_PROBE}, not checked)", f"{rec['pour']['particle_count']}", f"{phi:.4f}",
+                 f"{expected:.4f}", f"{phi - expected:+.4f}", "n/a" if math.isnan(core) else f"{core:.4f}",
+                 f"{rec['pour']['apparent_packing_fraction']:.4f}"))
     outcome.tables.append(("Poured packing fraction vs D/d (whole cross-section, 2 d off floor and surface)",
                            ("D/d", "grains", "measured (whole section)", "Benyahia-O'Neill", "difference",
                             "core (2 d off the wall)", "apparent (instrument)"),
