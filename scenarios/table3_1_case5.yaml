@@ -11,6 +11,11 @@
 # for a usable time step (as scenarios/tiny.yaml; static overlaps stay well below 1 % of a radius, the engine stops
 # a run whose overlap exceeds 10 %, and vtap validate records the largest overlap of the settled bed).
 #
+# Known limit, measured: with this softened material the engine stops the scaled pour 17 ms in (BlowUpError: a 7 mm
+# grain on a 1 mm one overlaps it by more than the guard, 10 % of the smaller radius; with the guard raised to 30 %
+# it still stopped at 49 ms). A 1 mm grain pinned under a 7 mm one needs a much stiffer material, at a much smaller
+# time step; vtap validate reports the failed run.
+#
 # What to expect: tens of minutes to hours here (the 1 mm fines set the time step). The paper reports 65.25 %; we
 # compare the bulk packing fraction of the poured bed (docs/validation.md).
 name: table3_1_case5

@@ -5,9 +5,10 @@
 #
 # Scaled: the same drop (3 mm) and material as usp616_method2, but 4 mm spheres instead of 2 mm (twice the time
 # step) in a 32 mm cylinder (D/d = 8) holding 460 grains (a bed 8 diameters deep), the schedule divided by about 60
-# (readings after 1, 8 and 20 taps, extension by 10 taps at 2 %, at most 40), and the tap rate raised from 250 to
-# 480 taps/min (8 Hz, lift 0.5 of the cycle) so that a tap costs less simulated time; the dwell after each impact
-# stays above 35 ms, longer than the bed takes to come to rest.
+# (readings after 1, 8 and 20 taps, extension by 10 taps at 2 %, at most 40), and the tap rate from 250 to 480
+# taps/min (8 Hz, lift 0.5 of the cycle). Raised so that a tap costs less simulated time: the 37 ms of rest after
+# each 3 mm impact outlast the bed's rebound (a grain thrown up at half the 0.24 m/s impact speed is back in about
+# 25 ms).
 #
 # Material: glass-like spheres (2500 kg/m^3, restitution 0.5, friction 0.5) with Young's modulus softened to 5e6 Pa
 # for a usable time step (as scenarios/tiny.yaml; static overlaps stay well below 1 % of a radius, the engine stops

@@ -69,9 +69,14 @@ def render(results: List[Tuple[Check, Outcome]], mode: str, command: str, md_pat
     lines += ["", "## Runs", "",
               "Each run is cached by the sha256 of its scenario's normal form and the engine version. Overlap: the "
               "largest grain overlap over the smaller radius in the settled bed (after the pour / at the end).", ""]
-    lines += _table(("scenario", "grains", "pour", "taps", "wall time [s]", "overlap poured / end", "engine"),
-                    [(r["scenario"], r["pour"]["particle_count"], "settled" if r["pour"]["success"] else "NOT settled",
-                      r["taps"]["tap_index"][-1] if r["taps"]["tap_index"] else 0, f"{r['wall_time_s']:.0f}",
-                      f"{r['max_overlap_ratio_poured']:.4f} / {r['max_overlap_ratio_end']:.4f}",
-                      r["engine_version"]) for r in runs])
+    rows = []
+    for r in runs:
+        if r.get("error"):
+            rows.append((r["scenario"], "", "FAILED: " + r["error"].split(";")[0], "", f"{r['wall_time_s']:.0f}", "",
+                         r["engine_version"]))
+            continue
+        rows.append((r["scenario"], r["pour"]["particle_count"], "settled" if r["pour"]["success"] else "NOT settled",
+                     r["taps"]["tap_index"][-1] if r["taps"]["tap_index"] else 0, f"{r['wall_time_s']:.0f}",
+                     f"{r['max_overlap_ratio_poured']:.4f} / {r['max_overlap_ratio_end']:.4f}", r["engine_version"]))
+    lines += _table(("scenario", "grains", "pour", "taps", "wall time [s]", "overlap poured / end", "engine"), rows)
     return "\n".join(lines) + "\n"

@@ -71,9 +71,22 @@ def core_packing_fraction(exp) -> float:
         return float("nan")
 
 
+def run_error(record: Dict[str, Any]) -> str:
+    """Why the run failed ('' when it did not): the engine stopped it (blow-up, overlap guard)."""
+    return str(record.get("error", ""))
+
+
+def require_ok(record: Dict[str, Any]) -> Dict[str, Any]:
+    """The record, or RuntimeError naming the scenario and the engine's reason (the check then reports ERROR)."""
+    if run_error(record):
+        raise RuntimeError(f"the run of {record['scenario']} failed: {run_error(record)}")
+    return record
+
+
 class RunCache:
     """run(scenario) -> the run's record (a dict: vtap_bringup.headless_run.HeadlessResult.to_dict() plus the
-    engine version, wall time and the largest overlap of the settled bed)."""
+    engine version, wall time and the largest overlap of the settled bed). A run the engine stops (BlowUpError, a
+    RuntimeError) gives a record with "error" (cached too: the same scenario fails the same way)."""
 
     def __init__(self, directory: pathlib.Path, stream: Optional[TextIO] = None, threads: int = 1,
                  reuse: bool = True) -> None:
@@ -101,7 +114,16 @@ class RunCache:
         if record is not None:
             print(f"vtap validate: {scenario.name}: reusing {self.path_for(scenario)}", file=self.stream, flush=True)
             return record
-        record = self._run(scenario)
+        import vtap_engine
+
+        started = time.monotonic()
+        try:
+            record = self._run(scenario)
+        except (vtap_engine.BlowUpError, RuntimeError) as exc:  # the engine refused to go on: a finding, kept
+            record = {"scenario": scenario.name, "error": f"{type(exc).__name__}: {exc}",
+                      "engine_version": engine_version(), "wall_time_s": time.monotonic() - started,
+                      "scenario_yaml": scenario.to_yaml()}
+            print(f"vtap validate: {scenario.name}: FAILED: {record['error']}", file=self.stream, flush=True)
         path = self.path_for(scenario)
         self.directory.mkdir(parents=True, exist_ok=True)
         path.write_text(json.dumps(record, indent=1) + "\n", encoding="utf-8")

@@ -10,6 +10,7 @@ from __future__ import annotations
 from vtap_validate.checks import plotting
 from vtap_validate.comparison import at_least, compare
 from vtap_validate.registry import FULL, Check, Context, Outcome
+from vtap_validate.run_cache import require_ok
 
 BLENDS = (("blend_monomodal", "monomodal 4 mm"), ("blend_58_28_14_narrow", "58:28:14 narrow"),
           ("blend_70_20_10_narrow", "70:20:10 narrow"), ("blend_70_20_10_broad", "70:20:10 broad"))
@@ -21,7 +22,7 @@ def run(ctx: Context) -> Outcome:
     phi = {}
     rows = []
     for name, label in BLENDS:
-        rec = ctx.cache.run(ctx.scenario(name))
+        rec = require_ok(ctx.cache.run(ctx.scenario(name)))
         phi[name] = rec["taps"]["bulk_packing_fraction"][-1]
         rows.append((label, name, f"{rec['pour']['particle_count']}", f"{rec['pour']['bulk_packing_fraction']:.4f}",
                      f"{phi[name]:.4f}"))

@@ -14,7 +14,7 @@ import math
 from vtap_report.compaction_laws import fit_law
 from vtap_validate import correlations as corr
 from vtap_validate.checks import plotting
-from vtap_validate.checks.tap_runs import curve, scenario_name, usp_runs
+from vtap_validate.checks.tap_runs import curve, run_named, usp_runs
 from vtap_validate.comparison import at_least, at_most, compare, in_range
 from vtap_validate.registry import FULL, QUICK, Check, Context, Outcome
 
@@ -25,7 +25,7 @@ MONO_TABLE_CASES = (("table3_1_case3", "Table 3-1 case 3 (4 mm)"), ("table3_1_ca
 def run(ctx: Context) -> Outcome:
     outcome = Outcome()
     runs = list(usp_runs(ctx).values())
-    runs += [(label, ctx.cache.run(ctx.scenario(scenario_name(base, ctx.mode)))) for base, label in MONO_TABLE_CASES]
+    runs += [(label, run_named(ctx, base)) for base, label in MONO_TABLE_CASES]
     fig, ax = plotting.figure()
     ax.axhspan(corr.RCP_LOW, corr.RCP_HIGH, color="0.85", label="random close packing 0.63-0.65")
     rows = []

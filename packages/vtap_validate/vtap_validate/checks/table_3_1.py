@@ -11,10 +11,13 @@ to it (informational); the physics checks (wall effect, RCP, ...) carry the pass
 """
 from __future__ import annotations
 
+import math
+
 from vtap_validate import correlations as corr
 from vtap_validate.checks import plotting
 from vtap_validate.comparison import band, compare
 from vtap_validate.registry import FULL, QUICK, Check, Context, Outcome
+from vtap_validate.run_cache import run_error
 
 PAPER = {1: 0.6402, 2: 0.6434, 3: 0.6091, 4: 0.6270, 5: 0.6525}
 TOLERANCE = 0.02  # full size: the same experiment, up to the unknown material parameters and tap count
@@ -44,14 +47,19 @@ def run(ctx: Context) -> Outcome:
         name = f"table3_1_case{case}" + ("_scaled" if ctx.mode == QUICK else "")
         s = ctx.scenario(name)
         rec = ctx.cache.run(s)
-        value = rec["pour"]["bulk_packing_fraction"] if s.pour_only else rec["taps"]["bulk_packing_fraction"][-1]
+        if run_error(rec):
+            value = math.nan
+        else:
+            value = rec["pour"]["bulk_packing_fraction"] if s.pour_only else rec["taps"]["bulk_packing_fraction"][-1]
         ours.append(value)
         theirs.append(PAPER[case])
         if ctx.mode == FULL:
             outcome.comparisons.append(compare(f"Table 3-1 case {case}: final packing", value,
                                                band(PAPER[case], TOLERANCE, corr.PAPER_TABLE_3_1)))
-        rows.append((f"{case}" + (" (scaled)" if ctx.mode == QUICK else ""), name, f"{value:.4f}",
-                     f"{PAPER[case]:.4f}", f"{value - PAPER[case]:+.4f}", _explain(case, s, rec, ctx.mode)))
+        why = f"the run failed: {run_error(rec).split(';')[0]}" if run_error(rec) else _explain(case, s, rec, ctx.mode)
+        rows.append((f"{case}" + (" (scaled)" if ctx.mode == QUICK else ""), name,
+                     "n/a" if math.isnan(value) else f"{value:.4f}", f"{PAPER[case]:.4f}",
+                     "n/a" if math.isnan(value) else f"{value - PAPER[case]:+.4f}", why))
     outcome.tables.append(("Table 3-1: final packing fraction, vtap vs the paper",
                            ("case", "scenario", "vtap", "paper", "difference", "why they differ"), rows))
     if ctx.mode == QUICK:
@@ -60,7 +68,7 @@ def run(ctx: Context) -> Outcome:
     fig, ax = plotting.figure(6.0, 3.8)
     x = list(range(1, len(ours) + 1))
     ax.bar([i - 0.18 for i in x], theirs, width=0.36, color="0.6", label="paper (Table 3-1)")
-    ax.bar([i + 0.18 for i in x], ours, width=0.36, color="tab:blue",
+    ax.bar([i + 0.18 for i in x], [0.0 if math.isnan(v) else v for v in ours], width=0.36, color="tab:blue",
            label="vtap" + (" (scaled cases)" if ctx.mode == QUICK else ""))
     ax.set_xticks(x, [f"case {i}" for i in x])
     ax.set_ylim(0.45, 0.7)

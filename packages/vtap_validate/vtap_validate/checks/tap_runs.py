@@ -7,6 +7,7 @@ from typing import Dict, Tuple
 import numpy as np
 
 from vtap_validate.registry import QUICK, Context
+from vtap_validate.run_cache import require_ok
 
 METHODS = (("usp616_method2", "3 mm drop (USP method 2)"), ("usp616_method1", "14 mm drop (USP method 1)"))
 
@@ -17,7 +18,12 @@ def scenario_name(base: str, mode: str) -> str:
 
 def usp_runs(ctx: Context) -> Dict[str, Tuple[str, dict]]:
     """{base name: (label, run record)} for both methods."""
-    return {base: (label, ctx.cache.run(ctx.scenario(scenario_name(base, ctx.mode)))) for base, label in METHODS}
+    return {base: (label, run_named(ctx, base)) for base, label in METHODS}
+
+
+def run_named(ctx: Context, base: str) -> dict:
+    """The record of scenarios/<base>[_scaled].yaml (RuntimeError if the engine stopped it)."""
+    return require_ok(ctx.cache.run(ctx.scenario(scenario_name(base, ctx.mode))))
 
 
 def curve(record: dict, key: str = "packing_fraction") -> Tuple[np.ndarray, np.ndarray]:

@@ -24,7 +24,7 @@ from vtap_validate import correlations as corr
 from vtap_validate.checks import plotting
 from vtap_validate.comparison import band, compare
 from vtap_validate.registry import FULL, QUICK, Check, Context, Outcome
-from vtap_validate.run_cache import variant
+from vtap_validate.run_cache import require_ok, variant
 
 BASE = "wall_effect_mono"
 RATIOS = {QUICK: (4, 7, 10, 13), FULL: (4, 5, 6, 7, 8, 10, 13, 16, 20, 25)}
@@ -51,7 +51,7 @@ def run(ctx: Context) -> Outcome:
     outcome = Outcome()
     points = []
     for ratio, s in sweep(ctx, ctx.mode):
-        rec = ctx.cache.run(s)
+        rec = require_ok(ctx.cache.run(s))
         points.append((ratio, rec["pour"]["particle_count"], rec["pour"]["bulk_packing_fraction"],
                        rec["pour"]["apparent_packing_fraction"], rec["pour"].get("core_packing_fraction", math.nan)))
     rows = []
@@ -65,7 +65,7 @@ def run(ctx: Context) -> Outcome:
     # how much of the difference is friction: the D/d = 10 point again with nearly frictionless grains and wall
     ratio, s = next((r, s) for r, s in sweep(ctx, ctx.mode) if r == FRICTION_PROBE_RATIO)
     probe = variant(s, f"{s.name}_mu{FRICTION_PROBE}", {f"materials.{s.fill.material}.friction": FRICTION_PROBE})
-    rec = ctx.cache.run(probe)
+    rec = require_ok(ctx.cache.run(probe))
     phi, core = rec["pour"]["bulk_packing_fraction"], rec["pour"].get("core_packing_fraction", math.nan)
     expected = float(corr.benyahia_oneill_packing(ratio))
     rows.append((f"{ratio} (friction {FRICTION_PROBE}, not checked)", f"{rec['pour']['particle_count']}", f"{phi:.4f}",
