@@ -4,8 +4,10 @@ Both laws of vtap_report.compaction_laws (inverse-logarithmic, Knight et al. 199
 Bideau 2002) are fitted to the apparent packing fraction read after every tap (what the graduated cylinder shows);
 the better one must reach R^2 >= 0.95 (the issue's threshold). The asymptote (rho_inf of the stretched exponential,
 the law whose asymptote is a parameter of the fit) of the 14 mm drop must lie above that of the 3 mm drop on the
-same bed. Caveat, said in the docs: over very many taps the reversible steady state of vibrated beds is denser at
-*lower* intensity (Nowak et al. 1998); within a pharmacopoeia-length program the stronger drop compacts further.
+same bed recipe, and so must the packing read after the same number of taps (the longest count both programs
+reached: the fit's asymptote of a short curve is loosely constrained, the reading is not). Caveat: over very many
+taps the reversible steady state of vibrated beds is denser at *lower* intensity (Nowak et al. 1998); within a
+pharmacopoeia-length program the stronger drop compacts further, which is what is checked.
 """
 from __future__ import annotations
 
@@ -50,6 +52,12 @@ def run(ctx: Context) -> Outcome:
                         label=f"{name} (R² {r2[name]:.3f})")
     outcome.tables.append(("Compaction-law fits to the apparent packing fraction (per tap)",
                            ("run", "law", "R^2", "parameters ± 1σ"), rows))
+    (n3, phi3), (n14, phi14) = (curve(runs[b][1]) for b in ("usp616_method2", "usp616_method1"))
+    common = int(min(n3[-1], n14[-1]))
+    at3, at14 = float(phi3[n3 == common][0]), float(phi14[n14 == common][0])
+    outcome.comparisons.append(compare(f"apparent packing after {common} taps, 14 mm minus 3 mm drop", at14 - at3,
+                                       at_least(0.0, "USP <616>: the stronger drop compacts further"),
+                                       note=f"{at14:.4f} (14 mm) vs {at3:.4f} (3 mm)"))
     low, high = asymptotes["usp616_method2"], asymptotes["usp616_method1"]
     outcome.comparisons.append(compare("asymptotic packing, 14 mm minus 3 mm drop (stretched exp. rho_inf)",
                                        high - low, at_least(0.0, "USP <616>: the stronger drop compacts further"),

@@ -26,9 +26,13 @@ TOLERANCE = 0.02  # full size: the same experiment, up to the unknown material p
 def _explain(case: int, s, rec, mode: str) -> str:
     d = s.psd.mean_diameter_m
     parts = []
+    depth_d = rec["pour"]["bed_height_m"] / d
     if mode == QUICK:
         parts.append(f"scaled: D/d {s.container.diameter_m / d:.0f} (paper {0.1 / d if case < 5 else 0.036 / d:.0f}), "
-                     f"{rec['pour']['particle_count']} grains")
+                     f"{rec['pour']['particle_count']} grains, bed {depth_d:.1f} d deep")
+        if depth_d <= 4.0:
+            parts.append("too shallow for a floor + surface margin of 2 d each: the bulk region is the whole height "
+                         "(floor layer included)")
         if case < 5:
             parts.append(f"{rec['taps']['tap_index'][-1]} taps only")
     if case == 5:
@@ -62,6 +66,9 @@ def run(ctx: Context) -> Outcome:
                      "n/a" if math.isnan(value) else f"{value - PAPER[case]:+.4f}", why))
     outcome.tables.append(("Table 3-1: final packing fraction, vtap vs the paper",
                            ("case", "scenario", "vtap", "paper", "difference", "why they differ"), rows))
+    if not any(math.isnan(v) for v in ours[2:4]):
+        outcome.notes.append(f"cases 3 and 4 differ only in the number of grains (bed depth): paper case 4 - case 3 = "
+                             f"{PAPER[4] - PAPER[3]:+.4f}, vtap {ours[3] - ours[2]:+.4f}")
     if ctx.mode == QUICK:
         outcome.notes.append("quick mode: scaled cases, informational (no pass/fail); `vtap validate --full` runs the "
                              "full-size cases (hours) and compares within 0.02")
