@@ -40,7 +40,10 @@ def render(results: List[Tuple[Check, Outcome]], mode: str, command: str, md_pat
                                     "cases take hours and run with `vtap validate --full`." if mode == "quick" else
                                     " — the full-size scenarios."),
              "Every figure below was produced by that command from real engine runs (headless: the node set's steps "
-             "without ROS, `vtap_bringup.headless_run`); the runs are listed at the end.", ""]
+             "without ROS, `vtap_bringup.headless_run`); the runs are listed at the end. A FAIL is a finding, "
+             "reported with its numbers: tolerances come from the sources, not from the results.", "",
+             "Checks of other packages plug in through `vtap_validate.registry.PLUGIN_MODULES` (the hourglass "
+             "workflow's `vtap_hourglass.validation`: flow rate, Beverloo law, clogging).", ""]
     lines += [f"- {n}" for n in header_notes]
     if header_notes:
         lines.append("")

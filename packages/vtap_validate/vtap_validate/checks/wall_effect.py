@@ -71,6 +71,10 @@ def run(ctx: Context) -> Outcome:
     rows.append((f"{ratio} (friction {FRICTION_PROBE}, not checked)", f"{rec['pour']['particle_count']}", f"{phi:.4f}",
                  f"{expected:.4f}", f"{phi - expected:+.4f}", "n/a" if math.isnan(core) else f"{core:.4f}",
                  f"{rec['pour']['apparent_packing_fraction']:.4f}"))
+    base_phi = next(p[2] for p in points if p[0] == FRICTION_PROBE_RATIO)
+    outcome.notes.append(f"friction at D/d = {ratio}: 0.5 -> {FRICTION_PROBE} moves the whole-section packing from "
+                         f"{base_phi:.4f} to {phi:.4f} (correlation {expected:.4f}): the poured beds of frictional "
+                         "grains are looser than the beds the correlation was fitted to")
     outcome.tables.append(("Poured packing fraction vs D/d (whole cross-section, 2 d off floor and surface)",
                            ("D/d", "grains", "measured (whole section)", "Benyahia-O'Neill", "difference",
                             "core (2 d off the wall)", "apparent (instrument)"),
