@@ -14,6 +14,11 @@
 # for a usable time step (as scenarios/tiny.yaml; static overlaps stay well below 1 % of a radius, the engine stops
 # a run whose overlap exceeds 10 %, and vtap validate records the largest overlap of the settled bed).
 #
+# Known limit, measured: with this softened material the engine stopped the pour of blend_58_28_14_narrow 13 ms in
+# (BlowUpError: a 7 mm grain on a 1 mm one overlaps it by more than 10 % of the smaller radius), as it stops
+# table3_1_case5; the tri-modal blends need a stiffer material and a much smaller time step than runs here in
+# minutes.
+#
 # What to expect: tens of minutes here (the 1 mm fines set the time step; vtap validate --full runs it). The paper
 # expects 70:20:10 above 58:28:14 and broad above narrow fractions, and every blend above the monomodal reference
 # blend_monomodal; at this compressed size ratio the differences may be small: the figures are in docs/validation.md

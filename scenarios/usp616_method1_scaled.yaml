@@ -4,13 +4,13 @@
 # (readings untapped, after 10, 500, 1250 taps, extension by 1250 taps while readings differ by more than 2 %).
 #
 # Scaled: the same drop (14 mm) and material as usp616_method1, but 4 mm spheres instead of 2 mm (twice the time
-# step) in a 32 mm cylinder (D/d = 8) holding 460 grains (a bed 8 diameters deep), the schedule divided by about 120
-# (readings after 1, 4 and 10 taps, extension by 5 taps at 2 %, at most 15: each slow tap costs 0.4 s of simulated
-# time), and the tap rate from 300 to 150 taps/min (2.5 Hz, lift 0.3 of the cycle). Lowered because a 14 mm drop
-# throws the top grains up for about 50 ms after the impact (a rebound at half the 0.52 m/s impact speed), longer
-# than the 26 ms of rest the 300 taps/min cycle leaves before the reading at the end of the tap: at 6 Hz (38 ms of
-# rest) the readings caught the bed in flight and it read looser after 20 taps than poured. At 2.5 Hz the bed rests
-# 225 ms before each reading and the lift (0.12 s for 15 mm) stays gentler than gravity.
+# step) in a 32 mm cylinder (D/d = 8) holding 460 grains (a bed 8 diameters deep), the schedule divided by about 60
+# (readings after 1, 8 and 20 taps, extension by 10 taps at 2 %, at most 40), and the tap rate from 300 to 150
+# taps/min (2.5 Hz, lift 0.3 of the cycle). Lowered because a 14 mm drop throws the top grains up for about 50 ms
+# after the impact (a rebound at half the 0.52 m/s impact speed), longer than the 26 ms of rest the 300 taps/min
+# cycle leaves before the reading at the end of the tap: at 6 Hz (38 ms of rest) the readings caught the bed in
+# flight and it read looser after 20 taps than poured. At 2.5 Hz the bed rests 225 ms before each reading and the
+# lift (0.12 s for 15 mm) stays gentler than gravity.
 #
 # Material: glass-like spheres (2500 kg/m^3, restitution 0.5, friction 0.5) with Young's modulus softened to 5e6 Pa
 # for a usable time step (as scenarios/tiny.yaml; static overlaps stay well below 1 % of a radius, the engine stops
@@ -20,7 +20,7 @@
 # ('excellent'). vtap validate fits the compaction laws to this curve and compares the two methods.
 name: usp616_method1_scaled
 description: >-
-  USP <616> method1 scaled: 14 mm drop at 2.5 Hz, 460 spheres of 4 mm in a 32 mm cylinder, readings after 1, 4, 10 taps (+5 while > 2 %).
+  USP <616> method1 scaled: 14 mm drop at 2.5 Hz, 460 spheres of 4 mm in a 32 mm cylinder, readings after 1, 8, 20 taps (+10 while > 2 %).
 seed: 44
 materials:
   glass_soft:          # glass density and friction; E softened to 5e6 Pa (see the header)
@@ -52,10 +52,10 @@ tap:
   frequency_hz: 2.5
   lift_shape: cosine
   lift_fraction: 0.3
-  schedule: [1, 4, 10]
-  extension_taps: 5
+  schedule: [1, 8, 20]
+  extension_taps: 10
   extension_tolerance_percent: 2.0
-  max_taps: 15
+  max_taps: 40
 time_step:
   critical_fraction: 1.0
 outputs:

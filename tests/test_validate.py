@@ -55,7 +55,7 @@ def test_benyahia_oneill_values():
 def test_registry_lists_the_checks_and_the_plugin_point():
     checks, notes = registry.checks_for("quick")
     names = [c.name for c in checks]
-    assert names[:5] == ["wall_effect", "random_close_packing", "compaction_law", "flowability", "table_3_1"]
+    assert names[:6] == ["wall_effect", "random_close_packing", "compaction_law", "flowability", "table_3_1", "blends"]
     assert "vtap_hourglass.validation" in registry.PLUGIN_MODULES
     if not any(c.name.startswith("hourglass") for c in checks):
         assert any("vtap_hourglass" in n for n in notes)

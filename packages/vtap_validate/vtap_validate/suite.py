@@ -52,6 +52,9 @@ def run_suite(mode: str, out_dir: pathlib.Path, scenarios_dir: pathlib.Path, cac
     md_path = markdown_path or (out_dir / "validation.md")
     md_path.parent.mkdir(parents=True, exist_ok=True)
     md_path.write_text(markdown.render(results, mode, command, md_path, runs, notes), encoding="utf-8")
-    print(f"\nvtap validate: {len(results) - len(failed)} of {len(results)} checks passed"
+    deciding = [c for c, _ in results if c.decides(mode)]
+    informational = len(results) - len(deciding)
+    print(f"\nvtap validate: {len(deciding) - len(failed)} of {len(deciding)} checks passed"
+          + (f", {informational} informational" if informational else "")
           + (f"; FAILED: {', '.join(failed)}" if failed else "") + f"; report {md_path}", file=stream, flush=True)
     return (1 if failed else 0), results

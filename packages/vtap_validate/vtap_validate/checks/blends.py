@@ -2,15 +2,20 @@
 broad fractions denser than narrow ones, and every blend denser than one size alone.
 
 Runs the scaled blend scenarios (scenarios/blend_*.yaml: sizes 7 / 2.5 / 1 mm, since 35:5:1 is out of reach) and
-compares the bulk packing fraction after the last tap. Full mode only: the 1 mm fines make each blend tens of
-minutes to hours here.
+compares the bulk packing fraction after the last tap. Informational in quick mode, deciding in full mode (the same
+scenarios: they are scaled already). Measured limit: with the softened material of the scenarios the engine stops
+the tri-modal pours within milliseconds (a 7 mm grain landing on a 1 mm one overlaps it by more than the engine's
+guard, 10 % of the smaller radius), so their figures are missing and the comparisons fail until the blends get a
+stiffer material.
 """
 from __future__ import annotations
 
+import math
+
 from vtap_validate.checks import plotting
 from vtap_validate.comparison import at_least, compare
-from vtap_validate.registry import FULL, Check, Context, Outcome
-from vtap_validate.run_cache import require_ok
+from vtap_validate.registry import FULL, QUICK, Check, Context, Outcome
+from vtap_validate.run_cache import run_error
 
 BLENDS = (("blend_monomodal", "monomodal 4 mm"), ("blend_58_28_14_narrow", "58:28:14 narrow"),
           ("blend_70_20_10_narrow", "70:20:10 narrow"), ("blend_70_20_10_broad", "70:20:10 broad"))
@@ -22,7 +27,11 @@ def run(ctx: Context) -> Outcome:
     phi = {}
     rows = []
     for name, label in BLENDS:
-        rec = require_ok(ctx.cache.run(ctx.scenario(name)))
+        rec = ctx.cache.run(ctx.scenario(name))
+        if run_error(rec):  # a blend the engine stopped: no figure (its comparisons fail), the reason in the table
+            phi[name] = math.nan
+            rows.append((label, name, "", "FAILED: " + run_error(rec).split(";")[0], "n/a"))
+            continue
         phi[name] = rec["taps"]["bulk_packing_fraction"][-1]
         rows.append((label, name, f"{rec['pour']['particle_count']}", f"{rec['pour']['bulk_packing_fraction']:.4f}",
                      f"{phi[name]:.4f}"))
@@ -32,7 +41,7 @@ def run(ctx: Context) -> Outcome:
         outcome.comparisons.append(compare(f"tapped packing, {what}", phi[better] - phi[worse], at_least(0.0, PAPER)))
     outcome.tables.append(("Blends: bulk packing fraction", ("blend", "scenario", "grains", "poured", "tapped"), rows))
     fig, ax = plotting.figure(6.0, 3.6)
-    ax.bar(range(len(BLENDS)), [phi[n] for n, _ in BLENDS], color="tab:blue")
+    ax.bar(range(len(BLENDS)), [0.0 if math.isnan(phi[n]) else phi[n] for n, _ in BLENDS], color="tab:blue")
     ax.set_xticks(range(len(BLENDS)), [lbl for _, lbl in BLENDS], fontsize=8)
     ax.set_ylim(0.5, 0.8)
     ax.set_ylabel("tapped bulk packing fraction")
@@ -41,5 +50,5 @@ def run(ctx: Context) -> Outcome:
     return outcome
 
 
-CHECK = Check("blends", "Tri-modal blends: 70:20:10 vs 58:28:14, broad vs narrow, vs monomodal", (FULL,), run,
-              __doc__ or "")
+CHECK = Check("blends", "Tri-modal blends: 70:20:10 vs 58:28:14, broad vs narrow, vs monomodal", (QUICK, FULL), run,
+              __doc__ or "", informational_modes=(QUICK,))
