@@ -19,10 +19,9 @@
 # table3_1_case5; the tri-modal blends need a stiffer material and a much smaller time step than runs here in
 # minutes.
 #
-# What to expect: tens of minutes here (the 1 mm fines set the time step; vtap validate --full runs it). The paper
-# expects 70:20:10 above 58:28:14 and broad above narrow fractions, and every blend above the monomodal reference
-# blend_monomodal; at this compressed size ratio the differences may be small: the figures are in docs/validation.md
-# (no pass/fail check is attached).
+# What to expect: the tri-modal pours stop within milliseconds (see above), so vtap validate reports no figure for
+# them. The paper expects 70:20:10 above 58:28:14, broad above narrow fractions and every blend above the monomodal
+# reference blend_monomodal (the blends check compares them).
 name: blend_58_28_14_narrow
 description: >-
   Blend (scaled): Farris's 58:28:14 tri-modal mass ratio, narrow fractions; sizes 7 / 2.5 / 1 mm in a 36 mm cylinder, 4 taps at 3 mm / 4 Hz.

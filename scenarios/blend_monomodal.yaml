@@ -10,8 +10,8 @@
 # for a usable time step (as scenarios/tiny.yaml; static overlaps stay well below 1 % of a radius, the engine stops
 # a run whose overlap exceeds 10 %, and vtap validate records the largest overlap of the settled bed).
 #
-# What to expect: a few minutes; the lowest packing of the blend family (about 0.58-0.61 in the bulk), since one
-# size cannot fill its own voids.
+# What to expect: a minute or two here; the lowest packing of the blend family, since one size cannot fill its own
+# voids (measured by make validate: bulk packing 0.557 poured, 0.584 after 4 taps).
 name: blend_monomodal
 description: >-
   Blend reference (scaled): 4 mm spheres only, 30 g in a 36 mm cylinder, 4 taps at 3 mm / 4 Hz.

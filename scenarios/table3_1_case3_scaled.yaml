@@ -9,9 +9,10 @@
 # for a usable time step (as scenarios/tiny.yaml; static overlaps stay well below 1 % of a radius, the engine stops
 # a run whose overlap exceeds 10 %, and vtap validate records the largest overlap of the settled bed).
 #
-# What to expect: a few minutes here. The narrower cylinder costs packing at the wall and the shallow bed leaves
-# less bulk to measure, and fewer taps compact less, so expect the bulk packing fraction to stay below the paper's
-# 60.91 % (vtap validate --quick compares and says by how much).
+# What to expect: a few minutes here. Measured by make validate (docs/validation.md): a bulk packing fraction of
+# 0.6212 after 4 taps against the paper's 60.91 %; the narrower cylinder, the shallow bed (its bulk region is the
+# whole height when it is 4 diameters deep or less) and the few taps make it a different run from the paper's, so
+# the comparison is informational.
 name: table3_1_case3_scaled
 description: >-
   Table 3-1 case 3 (scaled): 4 mm spheres; paper: 60.91 %.

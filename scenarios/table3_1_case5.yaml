@@ -16,8 +16,9 @@
 # it still stopped at 49 ms). A 1 mm grain pinned under a 7 mm one needs a much stiffer material, at a much smaller
 # time step; vtap validate reports the failed run.
 #
-# What to expect: tens of minutes to hours here (the 1 mm fines set the time step). The paper reports 65.25 %; we
-# compare the bulk packing fraction of the poured bed (docs/validation.md).
+# What to expect: not run here (tens of minutes to hours: the 1 mm fines set the time step); the scaled variant
+# stopped on the overlap guard, and this one is expected to stop the same way until the material is stiffer. The
+# paper reports 65.25 % for the poured bed.
 name: table3_1_case5
 description: >-
   Table 3-1 case 5 (full): 1/4/7 mm spheres (mass 10:20:70) poured into a 36 mm cylinder, no taps; paper: 65.25 %.

@@ -17,8 +17,8 @@
 # it still stopped at 49 ms). A 1 mm grain pinned under a 7 mm one needs a much stiffer material, at a much smaller
 # time step; vtap validate reports the failed run.
 #
-# What to expect: a few minutes. With an eighth of the grains the bed is only about 2 coarse diameters deep, so the
-# floor and surface layers weigh more; expect the bulk packing below the paper's 65.25 %.
+# What to expect: the pour stops within 20 ms (BlowUpError, see above); vtap validate records the failed run in the
+# Table 3-1 comparison. The paper reports 65.25 %.
 name: table3_1_case5_scaled
 description: >-
   Table 3-1 case 5 (scaled): 1/4/7 mm spheres (mass 10:20:70) poured into a 36 mm cylinder, no taps; paper: 65.25 %.

@@ -16,8 +16,9 @@
 # for a usable time step (as scenarios/tiny.yaml; static overlaps stay well below 1 % of a radius, the engine stops
 # a run whose overlap exceeds 10 %, and vtap validate records the largest overlap of the settled bed).
 #
-# What to expect: a minute or two here; a whole-section packing fraction near 0.57-0.59, which the correlation puts
-# at 0.596 for D/d = 10.
+# What to expect: a minute or two here. Measured by make validate: a whole-section packing fraction of 0.559 (core
+# 0.599), where the correlation puts 0.596 for D/d = 10: frictional grains (0.5) poured gently pack looser than the
+# beds the correlation was fitted to (with friction 0.1: 0.590).
 name: wall_effect_mono
 description: >-
   Poured 2 mm spheres in a 20 mm cylinder (D/d = 10), bed 8 d deep, no taps; packing over the whole cross-section.
