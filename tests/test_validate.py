@@ -118,3 +118,16 @@ def test_a_tiny_tapped_bed_of_spheres_flows_excellent(tiny_run):
     c = compare("Hausner ratio", r["hausner_ratio"], in_range(1.0, corr.EXCELLENT_HAUSNER_MAX, corr.USP_1174))
     assert c.passed, c.line()
     assert r["flowability_class"] == "excellent"
+
+
+def test_a_plugin_module_adds_its_checks(tmp_path, monkeypatch):
+    # the hourglass package's contract: a module in PLUGIN_MODULES with validation_checks() -> [Check]
+    (tmp_path / "vtap_demo_plugin.py").write_text(
+        "from vtap_validate.registry import Check, Outcome\n"
+        "def validation_checks():\n"
+        "    return [Check('hourglass_demo', 'demo', ('quick',), lambda ctx: Outcome())]\n")
+    monkeypatch.syspath_prepend(str(tmp_path))
+    monkeypatch.setattr(registry, "PLUGIN_MODULES", ("vtap_demo_plugin", "vtap_not_installed.validation"))
+    checks, notes = registry.checks_for("quick")
+    assert checks[-1].name == "hourglass_demo"
+    assert notes == ["vtap_not_installed.validation is not installed: its checks are skipped"]
