@@ -33,6 +33,9 @@ def _explain(case: int, s, rec, mode: str) -> str:
         if depth_d <= 4.0:
             parts.append("too shallow for a floor + surface margin of 2 d each: the bulk region is the whole height "
                          "(floor layer included)")
+        elif depth_d < 6.0:
+            parts.append(f"the bulk region (2 d off floor and surface) is only {depth_d - 4.0:.1f} d thick: a small, "
+                         "noisy sample")
         if case < 5:
             parts.append(f"{rec['taps']['tap_index'][-1]} taps only")
     if case == 5:
