@@ -11,8 +11,9 @@
 # Mass 30 g of glass spheres, poured, then 4 taps on the paper's 3 mm / 4 Hz machine (readings after 1, 2, 4).
 #
 # Material: glass-like spheres (2500 kg/m^3, restitution 0.5, friction 0.5) with Young's modulus softened to 5e6 Pa
-# for a usable time step (as scenarios/tiny.yaml; static overlaps stay well below 1 % of a radius, the engine stops
-# a run whose overlap exceeds 10 %, and vtap validate records the largest overlap of the settled bed).
+# for a usable time step (as scenarios/tiny.yaml). The engine stops a run whose overlap exceeds 10 % of the smaller
+# radius; vtap validate records the largest overlap of the settled bed (1.0-2.4 % in the scaled runs,
+# docs/validation.md).
 #
 # Known limit, measured: with this softened material the engine stopped the pour of blend_58_28_14_narrow 13 ms in
 # (BlowUpError: a 7 mm grain on a 1 mm one overlaps it by more than 10 % of the smaller radius), as it stops

@@ -7,8 +7,9 @@
 # The reference: one size (4 mm, a 1 % spread), same mass (30 g), cylinder and taps as the blend_* scenarios.
 #
 # Material: glass-like spheres (2500 kg/m^3, restitution 0.5, friction 0.5) with Young's modulus softened to 5e6 Pa
-# for a usable time step (as scenarios/tiny.yaml; static overlaps stay well below 1 % of a radius, the engine stops
-# a run whose overlap exceeds 10 %, and vtap validate records the largest overlap of the settled bed).
+# for a usable time step (as scenarios/tiny.yaml). The engine stops a run whose overlap exceeds 10 % of the smaller
+# radius; vtap validate records the largest overlap of the settled bed (1.0-2.4 % in the scaled runs,
+# docs/validation.md).
 #
 # What to expect: a minute or two here; the lowest packing of the blend family, since one size cannot fill its own
 # voids (measured by make validate: bulk packing 0.557 poured, 0.584 after 4 taps).

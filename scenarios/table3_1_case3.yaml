@@ -8,8 +8,9 @@
 # 12 taps (3 s).
 #
 # Material: glass-like spheres (2500 kg/m^3, restitution 0.5, friction 0.5) with Young's modulus softened to 5e6 Pa
-# for a usable time step (as scenarios/tiny.yaml; static overlaps stay well below 1 % of a radius, the engine stops
-# a run whose overlap exceeds 10 %, and vtap validate records the largest overlap of the settled bed).
+# for a usable time step (as scenarios/tiny.yaml). The engine stops a run whose overlap exceeds 10 % of the smaller
+# radius; vtap validate records the largest overlap of the settled bed (1.0-2.4 % in the scaled runs,
+# docs/validation.md).
 #
 # What to expect: hours on a 2-core machine (vtap validate --full runs it; --quick uses table3_1_case3_scaled). The
 # paper reports 60.91 %; our figure is the bulk packing fraction after the last tap (away from the wall, floor and

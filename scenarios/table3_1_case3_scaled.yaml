@@ -6,8 +6,9 @@
 # about 8 mean diameters deep) and readings after 1, 2 and 4 taps (1 s of tapping) instead of 4, 8 and 12.
 #
 # Material: glass-like spheres (2500 kg/m^3, restitution 0.5, friction 0.5) with Young's modulus softened to 5e6 Pa
-# for a usable time step (as scenarios/tiny.yaml; static overlaps stay well below 1 % of a radius, the engine stops
-# a run whose overlap exceeds 10 %, and vtap validate records the largest overlap of the settled bed).
+# for a usable time step (as scenarios/tiny.yaml). The engine stops a run whose overlap exceeds 10 % of the smaller
+# radius; vtap validate records the largest overlap of the settled bed (1.0-2.4 % in the scaled runs,
+# docs/validation.md).
 #
 # What to expect: a few minutes here. Measured by make validate (docs/validation.md): a bulk packing fraction of
 # 0.6212 after 4 taps against the paper's 60.91 %; the narrower cylinder, the shallow bed (its bulk region is the

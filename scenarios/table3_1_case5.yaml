@@ -8,8 +8,9 @@
 # Pour only: tap.schedule is empty (the experiment ends with the poured bed).
 #
 # Material: glass-like spheres (2500 kg/m^3, restitution 0.5, friction 0.5) with Young's modulus softened to 5e6 Pa
-# for a usable time step (as scenarios/tiny.yaml; static overlaps stay well below 1 % of a radius, the engine stops
-# a run whose overlap exceeds 10 %, and vtap validate records the largest overlap of the settled bed).
+# for a usable time step (as scenarios/tiny.yaml). The engine stops a run whose overlap exceeds 10 % of the smaller
+# radius; vtap validate records the largest overlap of the settled bed (1.0-2.4 % in the scaled runs,
+# docs/validation.md).
 #
 # Known limit, measured: with this softened material the engine stops the scaled pour 17 ms in (BlowUpError: a 7 mm
 # grain on a 1 mm one overlaps it by more than the guard, 10 % of the smaller radius; with the guard raised to 30 %

@@ -11,8 +11,9 @@
 # 25 ms).
 #
 # Material: glass-like spheres (2500 kg/m^3, restitution 0.5, friction 0.5) with Young's modulus softened to 5e6 Pa
-# for a usable time step (as scenarios/tiny.yaml; static overlaps stay well below 1 % of a radius, the engine stops
-# a run whose overlap exceeds 10 %, and vtap validate records the largest overlap of the settled bed).
+# for a usable time step (as scenarios/tiny.yaml). The engine stops a run whose overlap exceeds 10 % of the smaller
+# radius; vtap validate records the largest overlap of the settled bed (1.0-2.4 % in the scaled runs,
+# docs/validation.md).
 #
 # What to expect: several minutes here. Spheres compact by a few percent at most: a Hausner ratio below 1.11
 # ('excellent'). vtap validate fits the compaction laws to this curve and compares the two methods.

@@ -13,8 +13,9 @@
 # correlation (long beds) does not contain.
 #
 # Material: glass-like spheres (2500 kg/m^3, restitution 0.5, friction 0.5) with Young's modulus softened to 5e6 Pa
-# for a usable time step (as scenarios/tiny.yaml; static overlaps stay well below 1 % of a radius, the engine stops
-# a run whose overlap exceeds 10 %, and vtap validate records the largest overlap of the settled bed).
+# for a usable time step (as scenarios/tiny.yaml). The engine stops a run whose overlap exceeds 10 % of the smaller
+# radius; vtap validate records the largest overlap of the settled bed (1.0-2.4 % in the scaled runs,
+# docs/validation.md).
 #
 # What to expect: a minute or two here. Measured by make validate: a whole-section packing fraction of 0.559 (core
 # 0.599), where the correlation puts 0.596 for D/d = 10: frictional grains (0.5) poured gently pack looser than the
