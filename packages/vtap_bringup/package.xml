@@ -9,6 +9,7 @@
 
   <exec_depend>rclpy</exec_depend>
   <exec_depend>vtap_interfaces</exec_depend>
+  <exec_depend>vtap_hourglass</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
 

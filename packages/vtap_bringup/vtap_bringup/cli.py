@@ -3,12 +3,12 @@ import argparse
 import sys
 from typing import Callable, List, Optional
 
-from vtap_bringup.commands import bag, doctor, node, play, report, rerun, run, up
+from vtap_bringup.commands import bag, doctor, hourglass, node, play, report, rerun, run, up
 from vtap_bringup.ros_environment import ensure_ament_prefix_path
 
 # (name, help, add_arguments, run) per subcommand; later subcommands register here.
 SUBCOMMANDS = [doctor.COMMAND, run.COMMAND, up.COMMAND, node.COMMAND, bag.COMMAND, play.COMMAND, rerun.COMMAND,
-               report.COMMAND]
+               report.COMMAND, hourglass.COMMAND]
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -10,7 +10,7 @@ import dataclasses
 import sys
 from typing import Any, List
 
-from vtap_scenario import psd_schema
+from vtap_scenario import hourglass, psd_schema
 from vtap_scenario.scenario import Scenario
 from vtap_scenario.sections import Material
 from vtap_scenario.tap_profile import MIN_DWELL_S, PRESETS
@@ -125,7 +125,24 @@ def generate_markdown() -> str:
         lines.append(f"| `{p.name}` | {p.amplitude_m:g} | {p.frequency_hz:.6g} | {p.taps_per_min:g} | {p.lift_shape} "
                      f"| {p.lift_fraction:g} | {p.impact_duration_s:g} | {p.description} |")
     lines.append("")
+    lines += _hourglass_part()
     return "\n".join(lines)
+
+
+def _hourglass_part() -> List[str]:
+    lines = ["# Hourglass scenarios", "",
+             "A file with a top-level `hourglass:` section is an hourglass scenario (`vtap hourglass FILE`, "
+             "`vtap_scenario.load_hourglass`). It has the top-level fields `name`, `description`, `seed`, "
+             "`gravity_mps2`, `contact_model`, the sections `materials`, `psd`, `fill` and `time_step` exactly as "
+             "above (`fill.column.z_bottom_m` counts from the top of the upper cone), no `container`, `tap`, "
+             "`measurement` or `outputs`, and the `hourglass` section below. Loading also checks that the glass and "
+             "fill materials exist, the orifice is narrower than the cylinder and the largest grain fits the "
+             "cylinder. Examples: `scenarios/hourglass/`; the workflow is described in docs/hourglass.md.", ""]
+    for prefix, cls in hourglass.section_classes():
+        title = prefix.rstrip(".")
+        note = " Optional: `reversal: null` (the default) turns nothing." if cls is hourglass.Reversal else ""
+        lines += _section(cls, prefix, title, " ".join((cls.__doc__ or "").split()) + note)
+    return lines
 
 
 def main(argv: Any = None) -> int:

@@ -59,19 +59,25 @@ def build_world(scenario: Scenario, threads: int = 0) -> tuple[Any, WorldIds]:
     ve = _engine()
     world = ve.World(contact_model=scenario.contact_model, gravity_mps2=(0.0, 0.0, -scenario.gravity_mps2),
                      seed=int(scenario.seed), threads=int(threads))
+    ids = add_materials(world, scenario.materials)
+    c = scenario.container
+    radius_m = 0.5 * c.diameter_m
+    cylinder = world.add_cylinder(radius_m=radius_m, z_bottom_m=0.0, height_m=c.height_m, closed_bottom=True,
+                                  material=ids[c.material])
+    return world, WorldIds(materials=ids, cylinder=cylinder, radius_m=radius_m)
+
+
+def add_materials(world: Any, materials: Dict[str, Any]) -> Dict[str, int]:
+    """Add the scenario's named materials to the world in their order; returns name -> engine material id."""
     ids: Dict[str, int] = {}
-    for name, m in scenario.materials.items():
+    for name, m in materials.items():
         try:
             ids[name] = world.add_material(density_kgpm3=m.density_kgpm3, youngs_modulus_pa=m.youngs_modulus_pa,
                                            poisson_ratio=m.poisson_ratio, restitution=m.restitution,
                                            friction=m.friction, rolling_friction=m.rolling_friction)
         except ValueError as exc:
             raise FieldError(f"materials.{name}", "...", "values the engine accepts", str(exc)) from None
-    c = scenario.container
-    radius_m = 0.5 * c.diameter_m
-    cylinder = world.add_cylinder(radius_m=radius_m, z_bottom_m=0.0, height_m=c.height_m, closed_bottom=True,
-                                  material=ids[c.material])
-    return world, WorldIds(materials=ids, cylinder=cylinder, radius_m=radius_m)
+    return ids
 
 
 def plan_fill(scenario: Scenario, fill: Optional[Fill] = None, psd: Optional[Psd] = None) -> FillPlan:

@@ -1,0 +1,204 @@
+"""The hourglass workflow (vtap_hourglass, `vtap hourglass`): schema errors, a tiny glass that discharges completely,
+a tiny orifice that clogs, the Beverloo fit on data made by the law, the clog detector, Wilson intervals, determinism.
+
+The tiny glasses are a few hundred 4 mm grains (E softened to 5 MPa as in scenarios/hourglass/) so each run takes
+tens of seconds on this shared machine; the physics checks on them are coarse on purpose (see each tolerance).
+"""
+from __future__ import annotations
+
+import csv
+import math
+import pathlib
+
+import numpy as np
+import pytest
+import yaml
+
+from vtap_hourglass.beverloo import beverloo_rate_kgps, fit_beverloo
+from vtap_hourglass.clogs import detect_clogs
+from vtap_hourglass.runner import run_hourglass
+from vtap_hourglass.statistics import wilson_interval
+from vtap_scenario import ScenarioError, load_hourglass
+
+REPO = pathlib.Path(__file__).resolve().parent.parent
+
+# 300 grains of 4 mm in a 40 mm glass with steep (30 deg) cones and a 32 mm orifice: D0/d = 8, drains in ~0.15 s.
+TINY = """
+name: tiny_hourglass
+seed: 2
+materials:
+  glass_soft: {density_kgpm3: 2500.0, youngs_modulus_pa: 5.0e+6, poisson_ratio: 0.3, restitution: 0.5, friction: 0.5}
+psd: {kind: normal, mean_m: 4.0e-3, std_m: 0.2e-3, min_m: 3.6e-3, max_m: 4.4e-3}
+fill:
+  material: glass_soft
+  count: 300
+  column: {packing_fraction: 0.3}
+  settle: {kinetic_energy_per_grain_j: 1.0e-8, max_speed_mps: 0.05, min_time_s: 0.1, max_time_s: 1.0,
+           hold_time_s: 0.02}
+hourglass:
+  glass: {cylinder_diameter_m: 0.04, cone_half_angle_deg: 30.0, orifice_diameter_m: 0.032, material: glass_soft}
+  discharge: {duration_s: 1.0, steady_from_fraction: 0.1, steady_to_fraction: 0.7}
+time_step: {critical_fraction: 1.0}
+"""
+
+
+def tiny(**replace: str) -> str:
+    text = TINY
+    for old, new in replace.items():
+        assert old in text, old
+        text = text.replace(old, new)
+    return text
+
+
+# ---- schema ------------------------------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("old, new, field, allowed", [
+    ("cone_half_angle_deg: 30.0", "cone_half_angle_deg: 90.0", "hourglass.glass.cone_half_angle_deg", "[5, 85] deg"),
+    ("orifice_diameter_m: 0.032", "orifice_diameter_m: 0.05", "hourglass.glass.orifice_diameter_m",
+     "< cylinder_diameter_m = 0.04 m"),
+    ("orifice_diameter_m: 0.032", "orifice_diameter_m: -0.01", "hourglass.glass.orifice_diameter_m", "(0, 10] m"),
+    ("duration_s: 1.0", "duration_s: 0", "hourglass.discharge.duration_s", "(0, 10000] s"),
+    ("steady_to_fraction: 0.7", "steady_to_fraction: 0.05", "hourglass.discharge.steady_to_fraction",
+     "> steady_from_fraction = 0.1"),
+    ("material: glass_soft}", "material: glas_soft}", "hourglass.glass.material", "a key of materials"),
+    ("  discharge:", "  reversal: {at_time_s: 0.5, rotation_time_s: -1, run_after_s: 1}\n  discharge:",
+     "hourglass.reversal.rotation_time_s", "(0, 100] s"),
+    ("  discharge:", "  orifice_sweep: [3, 5, 4]\n  discharge:", "hourglass.orifice_sweep[2]", "> 5"),
+    ("  discharge:", "  orifice_sweep: [3, 12]\n  discharge:", "hourglass.orifice_sweep[1]", "< 10"),
+    ("  discharge:", "  orifce_sweep: [3]\n  discharge:", "hourglass.orifce_sweep", "orifice_sweep"),
+])
+def test_schema_errors_name_the_field_and_the_range(old, new, field, allowed):
+    with pytest.raises(ScenarioError) as err:
+        load_hourglass(tiny(**{old: new}))
+    assert err.value.field == field, str(err.value)
+    assert allowed in str(err.value), str(err.value)
+
+
+def test_scenario_files_load_and_round_trip():
+    files = sorted((REPO / "scenarios" / "hourglass").glob("*.yaml"))
+    assert {f.stem for f in files} >= {"uniform", "bimodal", "orifice_sweep", "orifice_sweep_full", "clogging",
+                                       "reversal_fast", "reversal_slow"}
+    for f in files:
+        s = load_hourglass(f)
+        assert s.name == f.stem
+        assert load_hourglass(s.to_yaml()) == s
+        assert f.read_text().startswith(f"# hourglass/{f.stem} "), f"{f.name}: documented header"
+    sweep = load_hourglass(REPO / "scenarios" / "hourglass" / "orifice_sweep.yaml").sweep_points()
+    ratios = [p.orifice_to_grain_ratio for p in sweep]
+    assert ratios == pytest.approx([3, 4, 5, 6])
+    assert all(p.hourglass.orifice_sweep is None for p in sweep)
+
+
+# ---- analysis units ----------------------------------------------------------------------------------------------
+
+def test_beverloo_fit_recovers_c_and_k_from_the_law_exactly():
+    d, g = 2e-3, 9.81
+    d0 = np.array([4, 5, 6, 8, 10, 14]) * d
+    rho = np.array([1480.0, 1500.0, 1490.0, 1510.0, 1505.0, 1495.0])  # each point its own bulk density
+    w = [beverloo_rate_kgps(x, d, 0.58, 1.4, r, g) for x, r in zip(d0, rho, strict=True)]
+    fit = fit_beverloo(d0, w, d, rho, g)
+    # exact data, linear fit in (W/rho)^(2/5): only rounding error remains
+    assert fit.c == pytest.approx(0.58, rel=1e-9)
+    assert fit.k == pytest.approx(1.4, rel=1e-9)
+    assert fit.r_squared == pytest.approx(1.0, abs=1e-12)
+    with pytest.raises(ValueError, match="at least 2 positive"):
+        fit_beverloo([0.01], [0.1], d, [1500.0])
+
+
+def test_wilson_interval_matches_the_closed_form():
+    lo, hi = wilson_interval(0, 5)
+    assert lo == 0.0 and hi == pytest.approx(0.4345, abs=1e-4)  # z^2/(n+z^2) for k = 0
+    lo, hi = wilson_interval(5, 10)
+    assert lo == pytest.approx(0.2366, abs=1e-4) and hi == pytest.approx(0.7634, abs=1e-4)  # 5/10, tabulated
+    with pytest.raises(ValueError, match="trials"):
+        wilson_interval(0, 0)
+
+
+def test_clog_detector_finds_a_stop_and_its_resumption():
+    t = np.arange(0, 1.0, 0.01)
+    count = np.minimum(np.arange(t.size), 30)                       # one grain per record, stops at 0.3 s ...
+    count[t >= 0.7] = 31 + np.arange(np.count_nonzero(t >= 0.7))   # ... and resumes at 0.7 s
+    events = detect_clogs(t, count, np.full(t.size, 50), no_flow_time_s=0.2)
+    assert len(events) == 1
+    e = events[0]
+    assert e.start_s == pytest.approx(0.30) and e.detected_s == pytest.approx(0.50)
+    assert e.resumed_s == pytest.approx(0.70)
+    # the same stop with nothing left above is an empty bulb, not a clog
+    assert detect_clogs(t, count, np.zeros(t.size, dtype=int), no_flow_time_s=0.2) == []
+
+
+# ---- tiny glasses ------------------------------------------------------------------------------------------------
+
+def test_tiny_hourglass_discharges_through_the_vtap_command(tmp_path):
+    """`vtap hourglass` on 300 grains at D0/d = 8: every grain passes, the counted mass is the grains' mass, the
+    flow rate is positive and roughly steady; the files are written."""
+    from vtap_bringup.cli import main
+
+    scenario = tmp_path / "tiny_hourglass.yaml"
+    scenario.write_text(TINY)
+    assert main(["hourglass", str(scenario), "-o", str(tmp_path / "out"), "--quiet"]) == 0
+    run_dir = tmp_path / "out" / "tiny_hourglass" / "seed_2"
+    for name in ("records.csv", "flow_rate.csv", "flow.png", "summary.yaml", "scenario.yaml"):
+        assert (run_dir / name).stat().st_size > 0, name
+    s = yaml.safe_load((run_dir / "summary.yaml").read_text())
+    assert s["end_reason"] == "empty" and s["clog_events"] == []
+    assert s["counted_grains"] == s["grains"] == 300
+    # the plane sums the same float masses the engine holds: equal to rounding
+    assert s["counted_mass_kg"] == pytest.approx(s["fill_mass_kg"], rel=1e-12)
+    steady = s["phases"][0]["steady"]
+    assert steady is not None and steady["rate_kgps"] > 0
+    # 300 grains, a window of ~180: "roughly steady" = the line explains the discharge (R^2 >= 0.97) and no quarter
+    # of the window runs more than 35 % off the mean rate (a quarter holds ~45 grains: +/- 15 % from counting alone)
+    assert steady["r_squared"] >= 0.97, steady
+    assert steady["max_relative_deviation"] <= 0.35, steady
+    # a sanity bound on the physics: within a factor 3 of Beverloo with C = 0.58, k = 1.5 (a 30 deg hopper flows
+    # faster than a flat silo, and D/D0 = 1.25 here is far outside Beverloo's range; only the order is checked)
+    w_ref = beverloo_rate_kgps(s["orifice_diameter_m"], s["mean_grain_diameter_m"], 0.58, 1.5,
+                               s["bulk_density_kgpm3"])
+    assert w_ref / 3 < steady["rate_kgps"] < 3 * w_ref, (steady["rate_kgps"], w_ref)
+    with (run_dir / "records.csv").open() as f:
+        rows = list(csv.DictReader(f))
+    assert int(rows[-1]["net_count"]) == 300 and int(rows[-1]["upper_count"]) == 0
+    assert all(float(b["t_s"]) > float(a["t_s"]) for a, b in zip(rows, rows[1:], strict=False))
+
+
+def test_tiny_orifice_clogs():
+    """D0/d = 2.25: three grains bridge the orifice at once; detected as a lasting clog with the grains above."""
+    s = load_hourglass(tiny(**{"orifice_diameter_m: 0.032": "orifice_diameter_m: 0.009",
+                               "cone_half_angle_deg: 30.0": "cone_half_angle_deg: 45.0",
+                               "count: 300": "count: 200",
+                               "  discharge:": "  clog: {no_flow_time_s: 0.2, give_up_after_s: 0.3}\n  discharge:"}))
+    run = run_hourglass(s, threads=0)
+    assert run.clogged and run.end_reason == "clogged"
+    assert len(run.clog_events) >= 1
+    last = run.clog_events[-1]
+    assert last.resumed_s is None and last.grains_above > 150
+    assert int(run.records["net_count"][-1]) < 20
+
+
+def test_same_seed_same_discharge():
+    """Two runs of one scenario and seed give identical records (and another seed does not)."""
+    text = tiny(**{"count: 300": "count: 120", "duration_s: 1.0": "duration_s: 0.06"})
+    a = run_hourglass(load_hourglass(text), threads=0)
+    b = run_hourglass(load_hourglass(text), threads=1)  # the thread count changes nothing either
+    for k in a.records:
+        assert np.array_equal(a.records[k], b.records[k]), k
+    assert a.records["net_count"][-1] > 0
+    c = run_hourglass(load_hourglass(text.replace("seed: 2", "seed: 3")), threads=0)
+    assert not np.array_equal(a.records["net_mass_kg"], c.records["net_mass_kg"][: a.records["net_mass_kg"].size])
+
+
+def test_turning_the_glass_reverses_the_flow():
+    """A flip (0.05 s) after 0.04 s of discharge: the grains that had passed run back up through the orifice."""
+    text = tiny(**{"count: 300": "count: 120", "duration_s: 1.0": "duration_s: 1.0",
+                   "  discharge:": "  reversal: {at_time_s: 0.04, rotation_time_s: 0.05, run_after_s: 0.25}\n"
+                                   "  discharge:"})
+    run = run_hourglass(load_hourglass(text), threads=0)
+    names = [p.name for p in run.phases]
+    assert names == ["discharge", "turn", "after_turn"]
+    rec = run.records
+    turn = run.phase("turn")
+    at_turn_end = int(rec["net_count"][np.searchsorted(rec["t_s"], turn.end_s)])
+    assert at_turn_end > 0
+    assert rec["net_count"][-1] < at_turn_end  # net crossings went back up after the turn
+    assert rec["turn_angle_rad"][-1] == pytest.approx(math.pi)
