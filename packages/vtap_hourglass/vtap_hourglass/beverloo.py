@@ -54,7 +54,7 @@ def fit_beverloo(orifice_diameters_m: Sequence[float], rates_kgps: Sequence[floa
                          f"{rho.size}; allowed: equal lengths")
     ok = w > 0
     if np.count_nonzero(ok) < 2:
-        raise ValueError(f"rates_kgps = {list(w)}; allowed: at least 2 positive flow rates")
+        raise ValueError(f"rates_kgps = {[float(x) for x in w]}; allowed: at least 2 positive flow rates")
     if not grain_diameter_m > 0:
         raise ValueError(f"grain_diameter_m = {grain_diameter_m!r}; allowed: > 0 m")
     x, y = d0[ok], (w[ok] / rho[ok]) ** 0.4
@@ -67,8 +67,8 @@ def fit_beverloo(orifice_diameters_m: Sequence[float], rates_kgps: Sequence[floa
         sa = sb = sab = 0.0
     a, b = float(a), float(b)
     if not a > 0:
-        raise ValueError(f"rates_kgps = {list(w)}: the flow rate does not grow with the orifice (slope {a:.3g}); "
-                         "no Beverloo fit")
+        raise ValueError(f"rates_kgps = {[float(x) for x in w]}: the flow rate does not grow with the orifice "
+                         f"(slope {a:.3g}); no Beverloo fit")
     pred = a * x + b
     ss_tot = float(np.sum((y - y.mean()) ** 2))
     r2 = 1.0 - float(np.sum((y - pred) ** 2)) / ss_tot if ss_tot > 0 else float("nan")

@@ -112,3 +112,15 @@ def write_series_tables(summaries: Sequence[Dict[str, Any]], out_dir: Path) -> D
 def load_summaries(out_dir: Path) -> List[Dict[str, Any]]:
     """The run summaries a series wrote (runs.yaml), to re-run the checks without simulating."""
     return list(yaml.safe_load((Path(out_dir) / "runs.yaml").read_text(encoding="utf-8")) or [])
+
+
+def collect_run_summaries(out_dir: Path) -> List[Dict[str, Any]]:
+    """Every run's summary.yaml under out_dir (<point>/seed_<seed>/), ordered by D0/d then seed: a series put
+    together from runs made separately (in parallel processes, or resumed), analysed without simulating again."""
+    found = []
+    for path in sorted(Path(out_dir).glob("*/seed_*/summary.yaml")):
+        s = yaml.safe_load(path.read_text(encoding="utf-8"))
+        s["files"] = {"summary": str(path)}
+        found.append(s)
+    found.sort(key=lambda s: (float(s["orifice_to_grain_ratio"]), int(s["seed"])))
+    return found

@@ -20,12 +20,17 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="runs per orifice with seeds seed, seed+1, ... (clogging probability over seeds)")
     parser.add_argument("--threads", type=int, default=0, help="engine threads (0 = all cores; results identical)")
     parser.add_argument("--quiet", action="store_true", help="no progress output")
+    parser.add_argument("--reanalyse", action="store_true",
+                        help="simulate nothing: analyse the runs already in the output directory (their "
+                             "summary.yaml files, e.g. runs made in parallel processes) and rewrite the tables and "
+                             "checks")
 
 
 def run(args: argparse.Namespace) -> int:
     from vtap_hourglass import checks
     from vtap_hourglass.outputs import write_yaml
-    from vtap_hourglass.series import clog_stats, run_series, steady_rate_of
+    from vtap_hourglass.series import (clog_stats, collect_run_summaries, run_series, steady_rate_of,
+                                       write_series_tables)
     from vtap_scenario import FieldError, load_hourglass
 
     if args.seeds < 1:
@@ -46,12 +51,21 @@ def run(args: argparse.Namespace) -> int:
         bar.update(index - 1 + min(done / planned, 1.0) if planned > 0 else index - 1, runs,
                    f"{point} {phase} {done:.2f}/{planned:.2f} s sim", done_text=f"{index}/{runs}")
 
-    try:
-        with bar:
-            summaries = run_series(scenario, seeds=args.seeds, out_dir=out, threads=args.threads, progress=progress)
-    except FieldError as exc:
-        print(f"vtap hourglass: {exc}", file=sys.stderr)
-        return 1
+    if args.reanalyse:
+        summaries = collect_run_summaries(out)
+        if not summaries:
+            print(f"vtap hourglass: --reanalyse: no */seed_*/summary.yaml under {out}", file=sys.stderr)
+            return 1
+        write_series_tables(summaries, out)
+        bar.close()
+    else:
+        try:
+            with bar:
+                summaries = run_series(scenario, seeds=args.seeds, out_dir=out, threads=args.threads,
+                                       progress=progress)
+        except FieldError as exc:
+            print(f"vtap hourglass: {exc}", file=sys.stderr)
+            return 1
     for s in summaries:
         fit = steady_rate_of(s)
         rate = f"W = {fit['rate_kgps'] * 1e3:.4g} g/s (R^2 {fit['r_squared']:.4f})" if fit else "no steady window"
@@ -59,11 +73,11 @@ def run(args: argparse.Namespace) -> int:
         print(f"{s['scenario']} seed {s['seed']}: D0/d = {s['orifice_to_grain_ratio']:.3g}, rho_b = "
               f"{s['bulk_density_kgpm3']:.0f} kg/m^3, {rate}, {clogs} clog event(s), end: {s['end_reason']} at "
               f"{s['end_s']:.3g} s")
-    if args.seeds > 1:
+    if args.seeds > 1 or args.reanalyse:
         for c in clog_stats(summaries):
             print(f"clogging at D0/d = {c.orifice_to_grain_ratio:.3g}: {c.clogged}/{c.runs} = {c.probability:.2f} "
                   f"(95 % Wilson {c.low:.2f}-{c.high:.2f})")
-    if len(points) > 1:
+    if len({round(float(s["orifice_to_grain_ratio"]), 9) for s in summaries}) > 1:
         results = (checks.beverloo_checks(summaries, out) + [checks.steady_flow_check(summaries, out),
                                                              checks.clogging_check(summaries, out)])
         write_yaml(out / "checks.yaml", [r.__dict__ for r in results])
