@@ -1,16 +1,17 @@
-# hourglass/clogging — clogging probability vs D0/d over seeds: run with `vtap hourglass scenarios/hourglass/clogging.yaml --seeds 5`.
+# hourglass/clogging — clogging probability vs D0/d over seeds: `vtap hourglass scenarios/hourglass/clogging.yaml --seeds 3`.
 #
 # What it shows: the fraction of runs whose orifice jams for good (no grain for 0.2 s while grains remain above, not
-# resumed within 0.4 s; without vibration a jammed arch stays) within 0.6 s of opening, with its 95 % Wilson
+# resumed within 0.4 s; without vibration a jammed arch stays) within 0.5 s of opening, with its 95 % Wilson
 # interval per D0/d. Expected: high below D0/d ~ 4-5, rare above (Zuriguel et al. 2005: the mean avalanche size
-# diverges near D0/d = 4.9 in 3-D). The probability depends on how much is allowed to pass (here at most 0.6 s
-# of flow, at most the 1000-grain fill): a longer run clogs more often.
+# diverges near D0/d = 4.9 in 3-D). The probability depends on how much is allowed to pass (here at most 0.5 s
+# of flow, at most the 600-grain fill): a longer run clogs more often.
 # Materials, grains and glass as in orifice_sweep.yaml (4 mm glass beads, E softened to 5 MPa for an ~8 us step;
 # mu = 0.5, e = 0.5, Hertz-Mindlin; a 48 mm glass with 60 deg cones), whose header explains the choices.
-# Scaling: 1000 grains per run (a bed ~0.65 cylinder diameters deep), so a series of 5 orifices x 5 seeds fits in
-# well under an hour here.
+# Scaling: 600 grains per run (a bed ~0.4 cylinder diameters deep: Janssen screening is incomplete, which matters
+# little for whether an arch forms at the orifice), so 4 orifices x 3 seeds fit in about an hour on the loaded
+# 2-core machine.
 name: clogging
-description: Clogging probability over seeds, D0/d = 2.5-6, 1000 grains of 4 mm glass, 0.6 s of flow per run.
+description: Clogging probability over seeds, D0/d = 3-6, 600 grains of 4 mm glass, at most 0.5 s of flow per run.
 seed: 1
 materials:
   glass_soft:
@@ -27,7 +28,7 @@ psd:
   max_m: 4.4e-3
 fill:
   material: glass_soft
-  count: 1000
+  count: 600
   column:
     packing_fraction: 0.3
   settle:
@@ -43,7 +44,7 @@ hourglass:
     orifice_diameter_m: 0.024
     material: glass_soft
   discharge:
-    duration_s: 0.6
+    duration_s: 0.5
     sample_period_s: 0.005
     rate_bin_s: 0.05
     steady_from_fraction: 0.1
@@ -51,6 +52,6 @@ hourglass:
   clog:
     no_flow_time_s: 0.2
     give_up_after_s: 0.4
-  orifice_sweep: [2.5, 3, 4, 5, 6]
+  orifice_sweep: [3, 4, 5, 6]
 time_step:
   critical_fraction: 1.0

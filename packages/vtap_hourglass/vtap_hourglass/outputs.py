@@ -69,9 +69,10 @@ def plot_run(run: HourglassRun, path: Path) -> Path:
         ax_w.step(fl.rate_t_s, fl.rate_kgps * 1e3, where="mid", color=c, lw=1.2)
         if fl.steady is not None:
             s = fl.steady
-            m0 = float(np.interp(s.start_s, fl.t_s, fl.discharged_kg))
-            ax_m.plot([s.start_s, s.end_s], [m0 * 1e3, (m0 + s.rate_kgps * (s.end_s - s.start_s)) * 1e3], "k--",
-                      lw=1)
+            sel = (fl.t_s >= s.start_s) & (fl.t_s <= s.end_s)
+            slope, intercept = np.polyfit(fl.t_s[sel], fl.discharged_kg[sel], 1)  # the fitted line itself
+            ax_m.plot([s.start_s, s.end_s], [(intercept + slope * s.start_s) * 1e3,
+                                             (intercept + slope * s.end_s) * 1e3], "k--", lw=1)
             ax_w.hlines(s.rate_kgps * 1e3, s.start_s, s.end_s, colors="k", linestyles="--",
                         label=f"steady W = {s.rate_kgps * 1e3:.3g} g/s ({fl.phase.name}), parts within "
                               f"{100 * s.max_relative_deviation:.1f} %")
