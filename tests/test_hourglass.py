@@ -202,3 +202,38 @@ def test_turning_the_glass_reverses_the_flow():
     assert at_turn_end > 0
     assert rec["net_count"][-1] < at_turn_end  # net crossings went back up after the turn
     assert rec["turn_angle_rad"][-1] == pytest.approx(math.pi)
+
+
+def _summary(ratio: float, rate_kgps: float | None, clogged: bool, seed: int = 1, deviation: float = 0.02):
+    """A run summary as analysis.summary writes it (only the fields the checks read)."""
+    d = 4e-3
+    steady = None if rate_kgps is None else {
+        "rate_kgps": rate_kgps, "r_squared": 0.999, "complete": True, "max_relative_deviation": deviation,
+        "part_rates_kgps": [rate_kgps * (1 + deviation), rate_kgps, rate_kgps, rate_kgps * (1 - deviation)],
+        "level_start_m": 0.06, "level_end_m": 0.03}
+    return {"scenario": f"p{ratio:g}", "seed": seed, "orifice_diameter_m": ratio * d, "mean_grain_diameter_m": d,
+            "orifice_to_grain_ratio": ratio, "cylinder_diameter_m": 0.048, "bulk_density_kgpm3": 1400.0,
+            "clogged": clogged, "clog_events": [], "phases": [{"name": "discharge", "steady": steady}]}
+
+
+def test_validation_checks_on_known_summaries(tmp_path):
+    """The plain check functions `vtap validate` calls: pass on law-made, steady, sharply clogging data; fail when
+    the statistics cannot separate the two sides of D0/d = 5; each writes its plot."""
+    from vtap_hourglass import checks
+
+    d = 4e-3
+    runs = [_summary(r, beverloo_rate_kgps(r * d, d, 0.6, 1.6, 1400.0), clogged=False) for r in (4, 5, 6, 8)]
+    runs += [_summary(3, None, clogged=True, seed=k) for k in range(5)]
+    runs += [_summary(6, 0.1, clogged=False, seed=k + 10) for k in range(4)]
+    c_res, k_res = checks.beverloo_checks(runs[:4], tmp_path)
+    assert c_res.passed and k_res.passed
+    assert c_res.measured == pytest.approx(0.6, rel=1e-9) and k_res.measured == pytest.approx(1.6, rel=1e-9)
+    steady = checks.steady_flow_check(runs, tmp_path)
+    assert steady.passed and steady.measured == pytest.approx(0.02)
+    assert not checks.steady_flow_check([_summary(6, 0.1, False, deviation=0.2)], tmp_path).passed
+    clog = checks.clogging_check(runs, tmp_path)  # 5/6 below 5 (D0/d = 3 and 4), 0/7 at or above
+    assert clog.passed and clog.measured == pytest.approx(5 / 6)
+    weak = checks.clogging_check([_summary(3, None, True), _summary(6, 0.1, False)], tmp_path)
+    assert not weak.passed  # 1/1 vs 0/1: the Wilson intervals overlap
+    for r in (c_res, steady, clog):
+        assert pathlib.Path(r.plot_path).stat().st_size > 0 and r.source and r.tolerance

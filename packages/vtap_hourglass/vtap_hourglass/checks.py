@@ -132,7 +132,7 @@ def steady_flow_check(summaries: Sequence[Dict[str, Any]], out_dir: Path, min_ra
     rows = []
     for s in summaries:
         fit = steady_rate_of(s)
-        if fit is None or not fit["complete"] or not s["orifice_to_grain_ratio"] > min_ratio:
+        if fit is None or not fit["complete"] or not s["orifice_to_grain_ratio"] > min_ratio + 1e-6:
             continue
         rows.append((s, fit))
     plot = Path(out_dir) / "steady_flow.png"
@@ -171,8 +171,8 @@ def clogging_check(summaries: Sequence[Dict[str, Any]], out_dir: Path,
     from vtap_hourglass.statistics import wilson_interval
 
     stats = clog_stats(summaries)
-    below = [c for c in stats if c.orifice_to_grain_ratio < split_ratio]
-    above = [c for c in stats if c.orifice_to_grain_ratio >= split_ratio]
+    below = [c for c in stats if c.orifice_to_grain_ratio < split_ratio - 1e-6]
+    above = [c for c in stats if c.orifice_to_grain_ratio >= split_ratio - 1e-6]
     plot = Path(out_dir) / "clogging.png"
     plt = _plt()
     fig, ax = plt.subplots(figsize=(6.5, 4))

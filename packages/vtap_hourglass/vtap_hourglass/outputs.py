@@ -101,3 +101,42 @@ def plot_run(run: HourglassRun, path: Path) -> Path:
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return Path(path)
+
+
+def load_run(run_dir: Path) -> HourglassRun:
+    """A run read back from its files (scenario.yaml, summary.yaml, records.csv): enough to analyse and plot it
+    again (`vtap hourglass --reanalyse`); the engine world itself is not kept."""
+    from vtap_hourglass.clogs import ClogEvent
+    from vtap_hourglass.filling import FilledBed
+    from vtap_hourglass.glass import GlassWalls
+    from vtap_hourglass.runner import Phase
+    from vtap_scenario.hourglass import load_hourglass
+
+    run_dir = Path(run_dir)
+    scenario = load_hourglass((run_dir / "scenario.yaml").read_text(encoding="utf-8"))
+    s = yaml.safe_load((run_dir / "summary.yaml").read_text(encoding="utf-8"))
+    with (run_dir / "records.csv").open() as f:
+        rows = list(csv.DictReader(f))
+    records = {k: np.asarray([float(r[k]) for r in rows], dtype=np.int64 if k.endswith("_count") else np.float64)
+               for k in RECORD_FIELDS}
+    glass = scenario.hourglass.glass
+    walls = GlassWalls(materials={}, radius_m=0.5 * glass.cylinder_diameter_m,
+                       orifice_radius_m=0.5 * glass.orifice_diameter_m, cone_height_m=glass.cone_height_m,
+                       cylinder_height_m=float("nan"), flux_plane=-1, plate=-1)
+    bed = FilledBed(world=None, walls=walls, grain_count=int(s["grains"]), mass_kg=float(s["fill_mass_kg"]),
+                    solid_density_kgpm3=float(scenario.grain_material.density_kgpm3),
+                    mean_diameter_m=float(s["mean_grain_diameter_m"]),
+                    surface_z_m=float(s["fill_height_m"]) + glass.cone_height_m,
+                    bulk_packing_fraction=float(s["bulk_packing_fraction"]), settle_time_s=float("nan"),
+                    settled=bool(s["settled"]), message=str(s["fill_message"]))
+    phases = [Phase(name=p["name"], start_s=p["start_s"], end_s=p["end_s"], feeding_bulb=p["feeding_bulb"],
+                    feed_mass_kg=p["feed_mass_kg"], direction=1 if p["feeding_bulb"] == "upper" else -1,
+                    end_reason=p["end_reason"]) for p in s["phases"]]
+    if s.get("turn"):
+        turn = Phase(name=TURN, start_s=s["turn"]["start_s"], end_s=s["turn"]["end_s"], feeding_bulb="upper",
+                     feed_mass_kg=float("nan"), direction=1, end_reason="duration")
+        phases = phases[:1] + [turn] + phases[1:]
+    events = [ClogEvent(start_s=e["start_s"], detected_s=e["detected_s"], grains_above=int(e["grains_above"]),
+                        resumed_s=e["resumed_s"]) for e in s["clog_events"]]
+    return HourglassRun(scenario=scenario, bed=bed, dt_s=float(s["dt_s"]), records=records, clog_events=events,
+                        phases=phases, wall_time_s=float(s["wall_time_s"]))

@@ -69,8 +69,10 @@ class HourglassRun:
 
     @property
     def clogged(self) -> bool:
-        """A clog that had not resumed when its phase ended (the run's verdict for the clogging probability)."""
-        return any(p.end_reason == "clogged" for p in self.phases)
+        """The run's verdict for the clogging probability: it ended jammed, i.e. a phase ended on a lasting clog, or
+        a detected clog had not resumed when the run ended (duration_s came first)."""
+        return any(p.end_reason == "clogged" for p in self.phases) or (
+            bool(self.clog_events) and self.clog_events[-1].resumed_s is None)
 
     def phase(self, name: str) -> Optional[Phase]:
         return next((p for p in self.phases if p.name == name), None)

@@ -64,11 +64,17 @@ def run_series(scenario: HourglassScenario, seeds: int = 1, out_dir: Path = Path
     return summaries
 
 
+def ended_clogged(s: Dict[str, Any]) -> bool:
+    """HourglassRun.clogged from a run summary: a lasting clog, or a detected clog not resumed at the end."""
+    events = s["clog_events"]
+    return bool(s["clogged"]) or (bool(events) and events[-1]["resumed_s"] is None)
+
+
 def clog_stats(summaries: Sequence[Dict[str, Any]]) -> List[ClogStat]:
     """Per orifice (ascending D0/d), the runs that ended clogged."""
     by: Dict[float, List[bool]] = {}
     for s in summaries:
-        by.setdefault(round(float(s["orifice_to_grain_ratio"]), 9), []).append(bool(s["clogged"]))
+        by.setdefault(round(float(s["orifice_to_grain_ratio"]), 9), []).append(ended_clogged(s))
     out = []
     for ratio in sorted(by):
         flags = by[ratio]
@@ -98,7 +104,7 @@ def write_series_tables(summaries: Sequence[Dict[str, Any]], out_dir: Path) -> D
             fit = steady_rate_of(s) or {}
             w.writerow([s["scenario"], s["seed"], s["orifice_diameter_m"], s["orifice_to_grain_ratio"], s["grains"],
                         s["bulk_density_kgpm3"], fit.get("rate_kgps", ""), fit.get("r_squared", ""),
-                        fit.get("max_relative_deviation", ""), fit.get("complete", ""), s["clogged"],
+                        fit.get("max_relative_deviation", ""), fit.get("complete", ""), ended_clogged(s),
                         len(s["clog_events"]), s["end_reason"], s["end_s"], s["wall_time_s"]])
     with clog_csv.open("w", newline="") as f:
         w = csv.writer(f)

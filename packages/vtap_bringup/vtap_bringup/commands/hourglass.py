@@ -28,7 +28,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from vtap_hourglass import checks
-    from vtap_hourglass.outputs import write_yaml
+    from vtap_hourglass.outputs import load_run, write_run, write_yaml
     from vtap_hourglass.series import (clog_stats, collect_run_summaries, run_series, steady_rate_of,
                                        write_series_tables)
     from vtap_scenario import FieldError, load_hourglass
@@ -52,10 +52,14 @@ def run(args: argparse.Namespace) -> int:
                    f"{point} {phase} {done:.2f}/{planned:.2f} s sim", done_text=f"{index}/{runs}")
 
     if args.reanalyse:
-        summaries = collect_run_summaries(out)
-        if not summaries:
+        found = collect_run_summaries(out)
+        if not found:
             print(f"vtap hourglass: --reanalyse: no */seed_*/summary.yaml under {out}", file=sys.stderr)
             return 1
+        for old in found:  # the analysis and plots of each run again, from its files
+            run_dir = Path(old["files"]["summary"]).parent
+            write_run(load_run(run_dir), run_dir)
+        summaries = collect_run_summaries(out)
         write_series_tables(summaries, out)
         bar.close()
     else:
