@@ -7,9 +7,10 @@
 # Grains: glass beads of 4 mm (normal, std 5 %, cut at +/- 10 %: a little polydispersity keeps the bed from
 # crystallising against the flat lid and plate), density 2500 kg/m^3, mu = 0.5 (glass on glass), e = 0.5,
 # Hertz-Mindlin. E is softened from ~60 GPa to 5 MPa: the stable step (50 steps per contact at the 2 m/s impacts
-# in the lower bulb) becomes ~8 us instead of ~0.3 us; the overlaps stay below ~1 % of a radius in the settled bed
-# and ~15 % in the hardest impacts (engine limit set to 20 %), and the contact time (~0.4 ms) stays far below the
-# flow's time scale sqrt(d/g) ~ 20 ms, where the Beverloo rate is known to be insensitive to stiffness.
+# in the lower bulb) becomes 8.4 us instead of ~0.2 us; Hertz estimates put the overlaps below ~1 % of a radius in
+# the settled bed and near 15 % in the hardest impacts (the engine's blow-up limit is set to 20 %; no run here hit
+# it), and the contact time (~0.4 ms) stays far below the flow's time scale sqrt(d/g) ~ 20 ms, the regime in which
+# DEM studies of silos find the discharge rate insensitive to stiffness.
 #
 # The scaling (what it changes against a lab hourglass): 1800 grains in a 12 d (48 mm) glass, filled about 1.15
 # cylinder diameters deep, so D/D0 is only 2 at the widest orifice (D0/d = 6; Beverloo asks D > 2.5 D0 for no wall

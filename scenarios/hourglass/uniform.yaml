@@ -2,7 +2,7 @@
 #
 # What it shows: the mass flow rate over time (flow.png), steady while the fill height falls, and the bulk density
 # of the bed it is scaled by. Expect a steady W near the Beverloo value C rho_b sqrt(g) (D0 - k d)^(5/2) with
-# C ~ 0.58, k ~ 1.5 (~65 g/s here) and no clog.
+# C ~ 0.58, k ~ 1.5 (~110 g/s here; the sweep measured 105.5 g/s at this orifice, docs/hourglass.md) and no clog.
 # Materials, grains and glass as in orifice_sweep.yaml (4 mm glass beads, E softened to 5 MPa for an ~8 us step;
 # mu = 0.5, e = 0.5, Hertz-Mindlin; a 48 mm glass with 60 deg cones), whose header explains the choices.
 # Scaling: 1800 grains, bed ~1.15 cylinder diameters deep, D/D0 = 2 (a lab hourglass has D/D0 > 2.5 and far more
