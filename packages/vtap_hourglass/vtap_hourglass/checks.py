@@ -178,7 +178,8 @@ def clogging_check(summaries: Sequence[Dict[str, Any]], out_dir: Path,
     fig, ax = plt.subplots(figsize=(6.5, 4))
     xs = [c.orifice_to_grain_ratio for c in stats]
     ps = [c.probability for c in stats]
-    err = [[c.probability - c.low for c in stats], [c.high - c.probability for c in stats]]
+    err = [[max(c.probability - c.low, 0.0) for c in stats],  # rounding may put p a hair outside its interval
+           [max(c.high - c.probability, 0.0) for c in stats]]
     ax.errorbar(xs, ps, yerr=err, fmt="o-", capsize=4, label="clogged runs / runs (95 % Wilson)")
     for c in stats:
         ax.annotate(f"{c.clogged}/{c.runs}", (c.orifice_to_grain_ratio, c.probability), textcoords="offset points",

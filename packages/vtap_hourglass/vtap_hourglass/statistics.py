@@ -18,4 +18,6 @@ def wilson_interval(successes: int, trials: int, z: float = Z_95) -> Tuple[float
     denom = 1.0 + z * z / trials
     centre = (p + z * z / (2 * trials)) / denom
     half = z * math.sqrt(p * (1 - p) / trials + z * z / (4 * trials * trials)) / denom
-    return max(0.0, centre - half), min(1.0, centre + half)
+    low = 0.0 if successes == 0 else max(0.0, centre - half)    # exact ends (no 1e-17 from rounding)
+    high = 1.0 if successes == trials else min(1.0, centre + half)
+    return low, high
