@@ -160,6 +160,11 @@ def test_tiny_hourglass_discharges_through_the_vtap_command(tmp_path):
         rows = list(csv.DictReader(f))
     assert int(rows[-1]["net_count"]) == 300 and int(rows[-1]["upper_count"]) == 0
     assert all(float(b["t_s"]) > float(a["t_s"]) for a, b in zip(rows, rows[1:], strict=False))
+    # --reanalyse reads the run back from its files and writes the same summary and records again
+    before = {n: (run_dir / n).read_text() for n in ("summary.yaml", "records.csv")}
+    assert main(["hourglass", str(scenario), "-o", str(tmp_path / "out"), "--reanalyse", "--quiet"]) == 0
+    assert {n: (run_dir / n).read_text() for n in before} == before
+    assert (tmp_path / "out" / "runs.csv").read_text().count("tiny_hourglass") == 1
 
 
 def test_tiny_orifice_clogs():
