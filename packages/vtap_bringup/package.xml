@@ -13,6 +13,7 @@
   <exec_depend>vtap_scenario</exec_depend>
   <exec_depend>vtap_sim</exec_depend>
   <exec_depend>vtap_tapper</exec_depend>
+  <exec_depend>vtap_hourglass</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
 
