@@ -74,6 +74,7 @@ def _fixed_check(name: str, measured: float) -> Check:
 
 
 def test_the_suite_exits_non_zero_when_a_check_fails(tmp_path, monkeypatch, capsys):
+    monkeypatch.setattr(registry, "plugin_checks", lambda: ([], []))  # the hourglass series would run for an hour
     monkeypatch.setattr(registry, "builtin_checks", lambda: [_fixed_check("good", 1.05), _fixed_check("bad", 1.2)])
     status, results = suite.run_suite("quick", tmp_path / "out", REPO / "scenarios", tmp_path / "cache")
     assert status == 1 and [o.passed for _, o in results] == [True, False]
@@ -131,3 +132,19 @@ def test_a_plugin_module_adds_its_checks(tmp_path, monkeypatch):
     checks, notes = registry.checks_for("quick")
     assert checks[-1].name == "hourglass_demo"
     assert notes == ["vtap_not_installed.validation is not installed: its checks are skipped"]
+
+
+def test_the_hourglass_checks_plug_into_vtap_validate():
+    from vtap_hourglass import checks, validation
+    from vtap_validate import registry
+
+    plugged, notes = registry.plugin_checks()
+    assert {c.name for c in plugged} == {"hourglass_beverloo", "hourglass_clogging"}, notes
+    assert {"hourglass_beverloo", "hourglass_clogging"} <= {c.name for c in registry.all_checks()[0]}
+    # a result inside its range passes, one outside fails, a missing fit (NaN) fails
+    inside = checks.CheckResult("hourglass: Beverloo C", 0.6, "0.5-0.7", "range", "src", True, None)
+    outside = checks.CheckResult("hourglass: Beverloo k", 3.4, "1-3", "range", "src", False, None)
+    missing = checks.CheckResult("hourglass: steady", float("nan"), "0", "<= 0.1", "src", False, None)
+    outcome = validation._outcome([inside, outside, missing], [checks.C_RANGE, checks.K_RANGE, (0.0, 0.1)])
+    assert [c.passed for c in outcome.comparisons] == [True, False, False]
+    assert not outcome.passed

@@ -1,0 +1,85 @@
+"""The hourglass checks inside `vtap validate` (vtap_validate.registry imports this module when it is installed).
+
+Quick mode runs the scaled series (scenarios/hourglass/orifice_sweep.yaml, one seed; clogging.yaml, 3 seeds: about
+1-2 hours on 2 shared cores), full mode the bigger sweep (orifice_sweep_full.yaml) and 10 seeds of clogging. Each
+series runs once per engine version: its runs are kept under <run cache>/hourglass/<scenario>-<engine version>/ and
+analysed again from their files afterwards (as `vtap hourglass --reanalyse` does), so a second `vtap validate`
+takes seconds. The checks themselves are vtap_hourglass.checks (Beverloo C and k, steady flow, clogging).
+"""
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Dict, List, Sequence
+
+from vtap_hourglass import checks
+from vtap_validate.comparison import Expectation, compare
+from vtap_validate.registry import FULL, QUICK, Check, Context, Outcome
+from vtap_validate.run_cache import engine_version
+
+SERIES = {QUICK: {"sweep": ("orifice_sweep", 1), "clogging": ("clogging", 3)},
+          FULL: {"sweep": ("orifice_sweep_full", 1), "clogging": ("clogging", 10)}}
+
+
+def _series(ctx: Context, which: str) -> List[Dict]:
+    """The run summaries of one series, simulated once per engine version."""
+    from vtap_hourglass.series import collect_run_summaries, run_series
+    from vtap_scenario import load_hourglass
+
+    name, seeds = SERIES[ctx.mode][which]
+    scenario = load_hourglass(ctx.scenarios_dir / "hourglass" / f"{name}.yaml")
+    out = Path(ctx.cache.directory) / "hourglass" / f"{name}-{engine_version()}"
+    done = collect_run_summaries(out)
+    if ctx.cache.reuse and len(done) == len(scenario.sweep_points()) * seeds:
+        return done
+    print(f"  hourglass: running {name} ({len(scenario.sweep_points())} orifices x {seeds} seed(s)) into {out}",
+          flush=True)
+    return run_series(scenario, seeds=seeds, out_dir=out, threads=ctx.cache.threads)
+
+
+def _comparison(result: checks.CheckResult, low: float, high: float):
+    return compare(result.name.removeprefix("hourglass: "), None if math.isnan(result.measured) else result.measured,
+                   Expectation("range", result.source, low=low, high=high), note=result.tolerance)
+
+
+def _outcome(results: Sequence[checks.CheckResult], ranges: Sequence[tuple]) -> Outcome:
+    outcome = Outcome()
+    for result, (low, high) in zip(results, ranges, strict=True):
+        outcome.comparisons.append(_comparison(result, low, high))
+        if result.plot_path and Path(result.plot_path) not in outcome.plots:
+            outcome.plots.append(Path(result.plot_path))
+    return outcome
+
+
+def _beverloo(ctx: Context) -> Outcome:
+    summaries = _series(ctx, "sweep")
+    out = ctx.out_dir / "hourglass"
+    out.mkdir(parents=True, exist_ok=True)
+    results = checks.beverloo_checks(summaries, out) + [checks.steady_flow_check(summaries, out)]
+    # steady_flow_check: measured = the worst relative deviation, accepted up to its tolerance
+    return _outcome(results, [checks.C_RANGE, checks.K_RANGE, (0.0, checks.STEADY_TOLERANCE)])
+
+
+def _clogging(ctx: Context) -> Outcome:
+    summaries = _series(ctx, "clogging")
+    out = ctx.out_dir / "hourglass"
+    out.mkdir(parents=True, exist_ok=True)
+    result = checks.clogging_check(summaries, out)
+    outcome = Outcome()
+    # measured = p(clog below D0/d 5) - p(at or above); the check passes only with disjoint Wilson intervals, which
+    # a difference alone cannot express: the verdict is the hourglass package's own.
+    outcome.comparisons.append(compare("clogging: p(below 5) - p(at or above 5)", result.measured,
+                                       Expectation("at_least", result.source, low=0.0 if result.passed else math.inf),
+                                       note=result.tolerance))
+    if result.plot_path:
+        outcome.plots.append(Path(result.plot_path))
+    return outcome
+
+
+def validation_checks() -> List[Check]:
+    return [
+        Check("hourglass_beverloo", "Hourglass: Beverloo law (C, k) and steady flow while the fill height falls",
+              (QUICK, FULL), _beverloo, checks.BEVERLOO_SOURCE),
+        Check("hourglass_clogging", "Hourglass: clogging probability rises sharply below D0/d ~ 5",
+              (QUICK, FULL), _clogging, checks.CLOG_SOURCE),
+    ]
