@@ -33,20 +33,10 @@ def run_key(scenario: Scenario) -> str:
 
 
 def variant(scenario: Scenario, name: str, changes: Mapping[str, Any]) -> Scenario:
-    """The scenario with dotted-path changes ({"container.diameter_m": 0.014, ...}) under a new name, validated."""
-    data = copy.deepcopy(scenario.to_dict())
-    for path, value in changes.items():
-        node = data
-        keys = path.split(".")
-        for k in keys[:-1]:
-            node = node[k]
-        node[keys[-1]] = value
-    if "fill.mass_kg" in changes:
-        data["fill"]["count"] = None
-    if "fill.count" in changes:
-        data["fill"]["mass_kg"] = None
-    data["name"] = name
-    return vtap_scenario.from_mapping(data)
+    """The scenario with dotted-path changes under a new name, validated (vtap_scenario.variants.with_changes)."""
+    from vtap_scenario.variants import with_changes
+
+    return with_changes(scenario, name, changes)
 
 
 CORE_WALL_GAP_D = 2.0  # the core: this many mean diameters away from the wall (the scenarios' default exclusion)
