@@ -7,7 +7,6 @@ Several checks share runs (the USP curves serve the compaction, intensity and fl
 """
 from __future__ import annotations
 
-import copy
 import hashlib
 import json
 import pathlib
@@ -15,7 +14,6 @@ import sys
 import time
 from typing import Any, Dict, Mapping, Optional, TextIO
 
-import vtap_scenario
 from vtap_scenario import Scenario
 
 REPO_SCENARIOS = "scenarios"
