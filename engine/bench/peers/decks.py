@@ -19,7 +19,7 @@ def _skin_m(bed: Bed) -> float:
     return SKIN_DIAMETERS * 2.0 * float(bed.radii_m.min())
 
 
-def lammps(bed: Bed, data: Path, dump: Path, warmup_steps: int, steps: int, neighbor: str = "bin") -> str:
+def lammps(bed: Bed, data: Path, dump: Path, warmup_steps: int, steps: int) -> str:
     m = bed.material
     beta = damping_map.vtap_beta(m.restitution)
     e_tsuji = damping_map.lammps_tsuji_restitution(beta)
@@ -35,7 +35,7 @@ boundary        f f m
 newton          off
 comm_modify     vel yes
 read_data       {data}
-neighbor        {_skin_m(bed):.9g} {neighbor}
+neighbor        {_skin_m(bed):.9g} bin
 neigh_modify    delay 0 every 1 check yes
 pair_style      granular
 pair_coeff      * * {model}

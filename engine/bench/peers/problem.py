@@ -1,11 +1,11 @@
 """One benchmark problem, defined once, from which vtap's run and the peers' input decks are all derived.
 
-A problem is a bed saved by vtap (a checkpoint: positions, velocities, spins, radii, material, the cylinder) plus the
-time step and the number of steps. Every code starts from exactly these grains and this material, in this cylinder.
+A problem is a bed saved by vtap (a checkpoint: positions, velocities, spins, radii, material, the cylinder) and its
+time step; bench_peers.py gives the number of steps. Every code starts from exactly these grains and this material.
 """
 from __future__ import annotations
 
-import math
+import json
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -43,14 +43,6 @@ class Bed:
         return float(np.max(self.positions_m[:, 2] + self.radii_m))
 
 
-@dataclass
-class Problem:
-    name: str
-    checkpoint: Path
-    steps: int
-    warmup_steps: int = 20
-
-
 def load_bed(checkpoint: Path) -> Bed:
     import vtap_engine as ve
 
@@ -66,12 +58,6 @@ def load_bed(checkpoint: Path) -> Bed:
     xyz = np.array(w.positions)
     r = np.array(w.radii)
     # The cylinder's radius is not exposed by the World; the bench beds record it next to the checkpoint.
-    import json
-
     meta = json.loads(checkpoint.with_suffix(".json").read_text())
     return Bed(xyz, np.array(w.velocities), np.array(w.angular_velocities), r, material,
                float(meta["cylinder_radius_m"]), float(w.dt_s))
-
-
-def grain_mass_kg(radius_m: float, density_kgpm3: float) -> float:
-    return density_kgpm3 * 4.0 / 3.0 * math.pi * radius_m**3

@@ -22,7 +22,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Dict, List, Optional, Sequence, Union
+from typing import Any, Dict, List, Optional, Union
 
 import yaml
 
@@ -224,7 +224,3 @@ def load(path: Union[str, Path]) -> SweepFile:
     except yaml.YAMLError as exc:
         raise FieldError(str(path), "(unparsable)", "valid YAML", str(exc)) from exc
     return from_mapping(data, source=path)
-
-
-def value_text(values: Sequence[Any]) -> str:
-    return ", ".join(str(v) for v in values)
