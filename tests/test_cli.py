@@ -10,7 +10,7 @@ VTAP = pathlib.Path(sys.prefix) / "bin" / "vtap"
 def test_help_lists_the_subcommands():
     out = subprocess.run([str(VTAP), "--help"], capture_output=True, text=True, timeout=60)
     assert out.returncode == 0, out.stderr
-    for command in ("doctor", "run", "up", "node", "bag", "play", "bridge", "sila"):
+    for command in ("doctor", "run", "up", "node", "bag", "play", "bridge", "sila", "validate", "hourglass", "sweep"):
         assert command in out.stdout
 
 

@@ -1,7 +1,7 @@
 """`vtap run` progress: a tqdm bar on a terminal, periodic plain status lines (no carriage returns) in logs."""
 import io
 
-from vtap_bringup.progress import TapProgress
+from vtap_bringup.progress import StatusProgress, TapProgress
 
 
 class FakeClock:
@@ -50,3 +50,15 @@ def test_a_terminal_gets_the_tqdm_bar():
         assert progress.interactive
         progress.update(2, 3, 1500.0, 0.6)
     assert "tapping" in out.getvalue() and "\r" in out.getvalue()
+
+
+def test_long_items_repeat_the_status_while_nothing_finishes():
+    # a sweep whose points take minutes: the status (with its moving ETA) again every repeat_s, not only per point
+    out, clock = io.StringIO(), FakeClock()
+    with StatusProgress(2, stream=out, period_s=5.0, clock=clock, prefix="vtap sweep", repeat_s=60.0) as progress:
+        for second in range(0, 181, 2):
+            clock.t = float(second)
+            done = 0 if second < 150 else 1
+            progress.update(done, 2, f"{second} s elapsed")
+    assert out.getvalue().splitlines() == ["vtap sweep: 0/2: 0 s elapsed", "vtap sweep: 0/2: 60 s elapsed",
+                                           "vtap sweep: 0/2: 120 s elapsed", "vtap sweep: 1/2: 150 s elapsed"]

@@ -9,7 +9,7 @@
 
   <exec_depend>rclpy</exec_depend>
   <exec_depend>vtap_interfaces</exec_depend>
-  <!-- headless_run drives these directly; vtap_validate (the validate command) depends on this package -->
+  <!-- headless_run drives these directly; vtap_validate and vtap_sweep (the validate and sweep commands) depend on this package -->
   <exec_depend>vtap_scenario</exec_depend>
   <exec_depend>vtap_sim</exec_depend>
   <exec_depend>vtap_tapper</exec_depend>

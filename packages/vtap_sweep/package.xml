@@ -9,6 +9,7 @@
 
   <exec_depend>vtap_scenario</exec_depend>
   <exec_depend>vtap_bringup</exec_depend>
+  <exec_depend>vtap_hourglass</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-yaml</exec_depend>

@@ -3,12 +3,14 @@ import argparse
 import sys
 from typing import Callable, List, Optional
 
-from vtap_bringup.commands import bag, bridge, doctor, hourglass, node, play, report, rerun, run, sila, up, validate
+from vtap_bringup.commands import (bag, bridge, doctor, hourglass, node, play, report, rerun, run, sila, sweep, up,
+                                   validate)
 from vtap_bringup.ros_environment import ensure_ament_prefix_path
 
 # (name, help, add_arguments, run) per subcommand; later subcommands register here.
 SUBCOMMANDS = [doctor.COMMAND, run.COMMAND, up.COMMAND, node.COMMAND, bag.COMMAND, play.COMMAND, rerun.COMMAND,
-               report.COMMAND, bridge.COMMAND, sila.COMMAND, validate.COMMAND, hourglass.COMMAND]
+               report.COMMAND, bridge.COMMAND, sila.COMMAND, validate.COMMAND, hourglass.COMMAND,
+               sweep.COMMAND]
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -16,17 +16,18 @@ STATUS_PERIOD_S = 10.0
 class StatusProgress:
     """update(done, total, status) as work advances; close() at the end (also a context manager). A tqdm bar of
     `unit`s on a terminal; otherwise "<prefix>: <label> <done>/<total>: <status>" at most every period_s of wall
-    time, plus one line when done reaches total."""
+    time, plus one line when done reaches total, and (with repeat_s) again after repeat_s without progress."""
 
     def __init__(self, total: float, stream: Optional[TextIO] = None, disable: bool = False,
                  period_s: float = STATUS_PERIOD_S, clock: Callable[[], float] = time.monotonic, unit: str = "it",
-                 desc: str = "", prefix: str = "vtap", label: str = "") -> None:
+                 desc: str = "", prefix: str = "vtap", label: str = "", repeat_s: Optional[float] = None) -> None:
         self.stream = stream if stream is not None else sys.stderr
         self.total = total
         self.disable = disable
         self.period_s = float(period_s)
         self.prefix = prefix
         self.label = label
+        self.repeat_s = repeat_s  # a status line again after this long without progress (items that take minutes)
         self._clock = clock
         self._last_line_s: Optional[float] = None
         self._last_done: Optional[float] = None
@@ -47,10 +48,13 @@ class StatusProgress:
             self._bar.set_postfix_str(status)
             self._bar.refresh()
             return
-        if self.disable or done == self._last_done:
+        if self.disable:
+            return
+        now = self._clock()
+        if done == self._last_done and (self.repeat_s is None or self._last_line_s is None
+                                        or now - self._last_line_s < self.repeat_s):
             return
         self._last_done = done
-        now = self._clock()
         due = self._last_line_s is None or now - self._last_line_s >= self.period_s
         if due or done >= self.total:
             self._last_line_s = now

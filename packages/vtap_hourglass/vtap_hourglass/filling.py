@@ -80,7 +80,6 @@ def fill_upper_bulb(scenario: HourglassScenario, threads: int = 0,
     walls = add_glass(world, scenario, cylinder_h, with_plate=True)
     discharge = scenario.hourglass.discharge
     world.max_impact_speed_mps = float(discharge.max_speed_mps)
-    world.max_overlap_ratio = float(discharge.max_overlap_ratio)
     z0 = walls.upper_cylinder_bottom_m + fill.column.z_bottom_m
     region = ve.insertion.CylinderRegion(walls.radius_m, z0, z0 + column_h)
     amount = {"count": int(fill.count)} if fill.count is not None else {"mass_kg": float(fill.mass_kg)}
@@ -93,6 +92,7 @@ def fill_upper_bulb(scenario: HourglassScenario, threads: int = 0,
                          "a fill that fits without overlap in the upper cylinder",
                          f"{exc} (lower fill.column.packing_fraction or widen the glass)") from None
     world_builder.set_time_step(world, scenario.time_step)
+    world.max_overlap_ratio = float(discharge.max_overlap_ratio)  # the discharge's threshold, not the tap default
     settle_time, settled, message = _settle(world, scenario, progress)
     xyz = np.asarray(world.positions)
     r = np.asarray(world.radii)

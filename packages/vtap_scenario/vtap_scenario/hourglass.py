@@ -198,6 +198,10 @@ class HourglassScenario:
                 hint = did_you_mean(name, self.materials)
                 raise ScenarioError(field, name, "a key of materials: " + ", ".join(self.materials),
                                     f"unknown material, did you mean {hint!r}" if hint else "unknown material")
+        if self.time_step.max_overlap_ratio != TimeStep().max_overlap_ratio:
+            # one threshold per run: the discharge's (the fill and the flow share the world)
+            raise ScenarioError("time_step.max_overlap_ratio", self.time_step.max_overlap_ratio,
+                                "left out in an hourglass scenario (set hourglass.discharge.max_overlap_ratio)")
         d_max = self.psd.max_diameter_m
         if not d_max < glass.cylinder_diameter_m:
             raise ScenarioError("hourglass.glass.cylinder_diameter_m", glass.cylinder_diameter_m,

@@ -185,6 +185,11 @@ class TimeStep:
                                  "stable limit)", default=None, nullable=True)
     critical_fraction: Optional[float] = spec(Number(gt=0.0, le=1.0), "dt = this x the engine's critical_dt_s",
                                               default=None, nullable=True, default_doc="0.5 when dt_s is null")
+    max_overlap_ratio: float = spec(Number(gt=0.0, le=0.5),
+                                    "blow-up threshold of the engine: a contact overlap above this fraction of the "
+                                    "smaller radius stops the run (a large grain pressing on a small one overlaps it "
+                                    "by a larger fraction of its radius; an hourglass sets "
+                                    "hourglass.discharge.max_overlap_ratio instead)", default=0.1)
 
     def finish(self, path: str) -> "TimeStep":
         if self.dt_s is not None and self.critical_fraction is not None:

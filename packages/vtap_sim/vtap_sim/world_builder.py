@@ -131,7 +131,9 @@ def add_fill(world: Any, ids: WorldIds, plan: FillPlan) -> np.ndarray:
 
 def set_time_step(world: Any, time_step: TimeStep) -> float:
     """Set dt_s: the fixed value (rejected above the engine's stable limit, naming time_step.dt_s) or
-    critical_fraction x critical_dt_s(). Needs the grains (the limit depends on the smallest one). Returns dt_s."""
+    critical_fraction x critical_dt_s(); and the blow-up threshold max_overlap_ratio. Needs the grains (the limit
+    depends on the smallest one). Returns dt_s."""
+    world.max_overlap_ratio = float(time_step.max_overlap_ratio)
     limit = float(world.critical_dt_s())
     if time_step.dt_s is not None:
         if not time_step.dt_s <= limit:

@@ -43,7 +43,8 @@ def test_a_killed_worker_gets_its_point_retried_once(tmp_path):
     from distributed import Client, LocalCluster
 
     sweep = _sweep(tmp_path, seeds=2)
-    cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None)
+    cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                           dashboard_address=execution.LOCAL_HTTP)
     watcher = Client(cluster)
     killed = []
 

@@ -1,5 +1,6 @@
 """The sweep's tidy table: one row per finished point, its inputs (one column per varied path, plus the seed) and
-the report's scalar fields, written as Parquet and CSV (results.parquet, results.csv)."""
+its scalar figures (pour.*, report.* of a tap test; hourglass.* of an hourglass run), written as Parquet and CSV
+(results.parquet, results.csv)."""
 from __future__ import annotations
 
 from pathlib import Path
@@ -17,7 +18,7 @@ def _scalar(value: Any) -> Any:
 
 
 def flatten(row: Dict[str, Any], collect: Sequence[str] = ()) -> Dict[str, Any]:
-    flat: Dict[str, Any] = {"point_id": row["point_id"], "seed": row["seed"]}
+    flat: Dict[str, Any] = {"point_id": row["point_id"], "kind": row.get("kind", "tap_test"), "seed": row["seed"]}
     for path, value in row["changes"].items():
         flat[path] = _scalar(value)
     for k, v in (row.get("pour") or {}).items():
@@ -26,6 +27,9 @@ def flatten(row: Dict[str, Any], collect: Sequence[str] = ()) -> Dict[str, Any]:
     for k, v in (row.get("report") or {}).items():
         if isinstance(v, SCALARS) and (not collect or k in collect):
             flat[f"report.{k}"] = v
+    for k, v in (row.get("hourglass") or {}).items():
+        if isinstance(v, SCALARS) or v is None:
+            flat[f"hourglass.{k}"] = v
     flat["wall_s"] = row.get("wall_s")
     return flat
 

@@ -14,6 +14,14 @@
       - path: psd.mass_fractions               # a blend: points on the simplex, summing to 1
         simplex: {components: 3, step: 0.1, min: 0.05}
     collect: [bulk_density_kgpm3, tapped_density_kgpm3, hausner_ratio]
+    set:                                       # fixed changes for every point (a smaller fill, a shorter run)
+      fill.mass_kg: 0.02
+    full:                                      # `vtap sweep --full`: these top-level fields replace the ones above
+      base: ../blend_70_20_10_narrow_full.yaml
+      seeds: {count: 10}
+
+The base is a tap-test scenario or an hourglass scenario (one with a top-level `hourglass:` section; vary its
+orifice with one-ratio lists, `path: hourglass.orifice_sweep, values: [[3], [4], [5]]`).
 
 Errors name the field (`parameters[2].grid.num`) and the allowed range, as the scenario loader's do.
 """
@@ -49,6 +57,12 @@ class SweepFile:
     collect: List[str] = field(default_factory=list)
     sweep_seed: int = 0
     source: Optional[Path] = None
+    full: bool = False        # the `full:` variant
+    fixed: Dict[str, Any] = field(default_factory=dict)   # `set:`, applied to every point
+    description: str = ""
+
+    def parameter_kind(self, path: str) -> str:
+        return next(p.kind for p in self.parameters if p.path == path)
 
 
 _MISSING = "(missing)"
@@ -180,15 +194,36 @@ def _seeds(data: Any) -> List[int]:
     raise FieldError("seeds", data, "a list of integers or {count, first}")
 
 
-ALLOWED_KEYS = ("name", "description", "base", "combine", "seeds", "parameters", "collect", "sweep_seed")
+ALLOWED_KEYS = ("name", "description", "base", "set", "combine", "seeds", "parameters", "collect", "sweep_seed",
+                "full")
+FULL_KEYS = ("base", "set", "combine", "seeds", "parameters", "collect", "sweep_seed")
 
 
-def from_mapping(data: Any, source: Optional[Path] = None) -> SweepFile:
+def _with_full(data: Dict[str, Any]) -> Dict[str, Any]:
+    """The sweep's `full:` fields over its scaled ones (the --full variant), or a clear error if it has none."""
+    full = data.get("full")
+    if full is None:
+        raise FieldError("full", _MISSING, "a mapping of " + ", ".join(FULL_KEYS),
+                         "this sweep has no full-size variant (--full needs one)")
+    if not isinstance(full, dict) or not full:
+        raise FieldError("full", full, "a mapping of " + ", ".join(FULL_KEYS))
+    for key in full:
+        if key not in FULL_KEYS:
+            raise FieldError(f"full.{key}", full[key], ", ".join(FULL_KEYS), "unknown field")
+    return {**{k: v for k, v in data.items() if k != "full"}, **full}
+
+
+def from_mapping(data: Any, source: Optional[Path] = None, full: bool = False) -> SweepFile:
+    """The validated sweep; with full=True its `full:` variant."""
     if not isinstance(data, dict):
         raise FieldError("(sweep file)", data, "a YAML mapping with name, base, parameters")
     for key in data:
         if key not in ALLOWED_KEYS:
             raise FieldError(str(key), data[key], ", ".join(ALLOWED_KEYS), "unknown field")
+    if data.get("full") is not None and not isinstance(data["full"], dict):
+        raise FieldError("full", data["full"], "a mapping of " + ", ".join(FULL_KEYS))
+    if full:
+        data = _with_full(data)
     name = _require(data, "name", "", "letters, digits, '_' and '-'")
     if not isinstance(name, str) or not name or not name.replace("_", "").replace("-", "").isalnum():
         raise FieldError("name", name, "letters, digits, '_' and '-'")
@@ -210,17 +245,28 @@ def from_mapping(data: Any, source: Optional[Path] = None) -> SweepFile:
     if combine == "zip" and len({len(p.values) for p in parameters}) > 1:
         raise FieldError("combine", combine, "product, or parameters with equal numbers of values for zip",
                          ", ".join(f"{p.path}: {len(p.values)} values" for p in parameters))
+    fixed = data.get("set") or {}
+    if not isinstance(fixed, dict) or not all(isinstance(k, str) and k and all(k.split(".")) for k in fixed):
+        raise FieldError("set", fixed, "a mapping of dotted paths to values (fill.count: 300)")
+    overlap = sorted(set(fixed) & set(paths))
+    if overlap:
+        raise FieldError(f"set.{overlap[0]}", fixed[overlap[0]], "a path that no parameter varies",
+                         "set and parameters both give it")
     collect = data.get("collect", [])
     if not isinstance(collect, list) or not all(isinstance(c, str) for c in collect):
         raise FieldError("collect", collect, "a list of report field names")
     return SweepFile(name=name, base_path=base_path, parameters=parameters, seeds=_seeds(data.get("seeds")),
-                     combine=combine, collect=list(collect), sweep_seed=sweep_seed, source=source)
+                     combine=combine, collect=list(collect), sweep_seed=sweep_seed, source=source, full=full,
+                     fixed=dict(fixed),
+                     description=str(data.get("description") or ""))
 
 
-def load(path: Union[str, Path]) -> SweepFile:
+def load(path: Union[str, Path], full: bool = False) -> SweepFile:
     path = Path(path).resolve()
     try:
         data = yaml.safe_load(path.read_text())
+    except OSError as exc:
+        raise FieldError("(sweep file)", str(path), "a readable YAML file", exc.strerror or str(exc)) from None
     except yaml.YAMLError as exc:
         raise FieldError(str(path), "(unparsable)", "valid YAML", str(exc)) from exc
-    return from_mapping(data, source=path)
+    return from_mapping(data, source=path, full=full)
