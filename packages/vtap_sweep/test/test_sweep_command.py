@@ -1,6 +1,7 @@
 """`vtap sweep` as a user runs it: a tiny tap-test sweep and a tiny hourglass sweep on a LocalCluster, the table,
 the per-setting summary, the plots, progress on stderr, resume, --list, --full, and bad input named before any run."""
 import csv
+import json
 import subprocess
 import sys
 from pathlib import Path
@@ -120,3 +121,19 @@ def test_full_needs_a_full_section_and_the_shipped_sweeps_load(tmp_path):
             listed = _vtap(path, "--list", "-o", tmp_path / path.stem, *extra)
             assert listed.returncode == 0, (path, extra, listed.stderr)
             assert "point(s)" in listed.stdout
+
+
+def test_a_failing_point_is_reported_and_the_others_are_kept(tmp_path):
+    # an overlap guard of 0.01 % of a radius stops the pour at once (BlowUpError): deterministic, so not retried
+    sweep = _write(tmp_path / "guard.yaml", {
+        "name": "guard", "base": str(REPO / "scenarios" / "tiny.yaml"), "set": {"tap.max_taps": 2,
+                                                                                 "tap.schedule": [2]},
+        "parameters": [{"path": "time_step.max_overlap_ratio", "values": [0.1, 0.0001]}], "seeds": [1]})
+    out = tmp_path / "out"
+    run = _vtap(sweep, "-o", out, "--workers", "2")
+    assert run.returncode == 1, run.stdout + run.stderr
+    failed = json.loads((out / "failed.json").read_text())
+    assert len(failed) == 1 and "BlowUpError" in next(iter(failed.values()))
+    assert "1 point(s) failed" in run.stderr and "1/2 point(s) finished" in run.stdout
+    (row,) = _csv(out / "results.csv")
+    assert float(row["time_step.max_overlap_ratio"]) == 0.1

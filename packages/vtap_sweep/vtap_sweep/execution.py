@@ -4,8 +4,9 @@ core), or an existing cluster (`scheduler="tcp://host:port"`).
 Resumable and fault tolerant by construction: a point is done when its result.json exists (point_run writes it last,
 atomically), so finished points are not submitted again, a retried point that had already written its file returns
 it instead of running twice, and a worker killed mid-point gets the point retried on another worker (Dask resubmits
-the tasks of a lost worker; `retries` covers points that raised). Each point runs headless (no ROS), so no two runs
-ever share a ROS domain.
+the tasks of a lost worker, up to its `allowed-failures`). A point that raised is not retried within the call: the
+runs are deterministic, so it would fail again the same way; it is reported, and the next call tries it again. Each
+point runs headless (no ROS), so no two runs ever share a ROS domain.
 """
 from __future__ import annotations
 
@@ -21,7 +22,7 @@ from vtap_sweep.point_run import result_path, run_point
 from vtap_sweep.points import Point, base_key, expand
 from vtap_sweep.sweep_file import SweepFile
 
-RETRIES = 2
+RETRIES = 0  # a raised error is deterministic (same inputs, same run): retrying within the call only costs time
 # The scheduler's HTTP server (health, metrics) always starts; a free loopback port keeps two sweeps (or a sweep and a
 # test) from fighting over the default 8787, and the machine's other interfaces out of it.
 LOCAL_HTTP = "127.0.0.1:0"

@@ -174,13 +174,7 @@ def hausner_vs_blend(groups: Sequence[Setting], path: str, out: Path) -> Optiona
     ax.set_xlabel("blend, mass % coarse:medium:fine")
     ax.set_ylabel("Hausner ratio (tapped / bulk density)")
     ax.axhspan(1.0, 1.11, color="green", alpha=0.06, label="USP <1174> excellent flow (<= 1.11)")
-    ax.legend(fontsize=8)
-    ax.set_title("Hausner ratio per blend (dots: seeds; squares: mean +/- sd)")
-    fig.tight_layout()
-    path_out = out / "hausner_vs_blend.png"
-    fig.savefig(path_out, dpi=110)
-    plt.close(fig)
-    return path_out
+    return _save(fig, ax, "Hausner ratio per blend (dots: seeds; squares: mean +/- sd)", out / "hausner_vs_blend.png")
 
 
 def clogging_vs_orifice(groups: Sequence[Setting], out: Path) -> Optional[Path]:
@@ -203,13 +197,16 @@ def clogging_vs_orifice(groups: Sequence[Setting], out: Path) -> Optional[Path]:
     ax.set_xlabel("orifice / mean grain diameter D0/d")
     ax.set_ylabel("clogging probability")
     ax.set_ylim(-0.05, 1.05)
+    return _save(fig, ax, "Clogging probability over seeds (95 % Wilson intervals)", out / "clogging_vs_orifice.png")
+
+
+def _save(fig: Any, ax: Any, title: str, path: Path) -> Path:
     ax.legend(fontsize=8)
-    ax.set_title("Clogging probability over seeds (95 % Wilson intervals)")
+    ax.set_title(title)
     fig.tight_layout()
-    path_out = out / "clogging_vs_orifice.png"
-    fig.savefig(path_out, dpi=110)
-    plt.close(fig)
-    return path_out
+    fig.savefig(path, dpi=110)
+    _plt().close(fig)
+    return path
 
 
 def _axis_label(path: str) -> str:
@@ -238,13 +235,8 @@ def density_vs(groups: Sequence[Setting], path: str, out: Path) -> Optional[Path
     name = path.split(".")[-1]
     ax.set_xlabel(_axis_label(path) if scale == 1.0 or path.endswith("amplitude_m") else f"{path} (mm)")
     ax.set_ylabel("density, g/mL (mean +/- sd over seeds)")
-    ax.legend(fontsize=8)
-    ax.set_title(f"Tapped density vs {'drop height' if path.endswith('amplitude_m') else name}")
-    fig.tight_layout()
-    path_out = out / f"density_vs_{name}.png"
-    fig.savefig(path_out, dpi=110)
-    plt.close(fig)
-    return path_out
+    return _save(fig, ax, f"Tapped density vs {'drop height' if path.endswith('amplitude_m') else name}",
+                 out / f"density_vs_{name}.png")
 
 
 def write_plots(groups: Sequence[Setting], out_dir: Path, blend_labels: Sequence[str] = ("coarse", "medium", "fine")
