@@ -100,6 +100,18 @@ class RosClient:
         rclpy.try_shutdown(context=self.context)
 
 
+def _publisher_type_hash(node, topic: str, timeout_s: float = 30.0) -> str:
+    """The type hash a topic's publisher announces, once discovery has shown it to this node (the peer waited for
+    the recorder, not for us: on a loaded machine our node may learn of it a little later)."""
+    deadline = time.monotonic() + timeout_s
+    while True:
+        infos = node.get_publishers_info_by_topic(topic)
+        if infos:
+            return str(infos[0].topic_type_hash)
+        assert time.monotonic() < deadline, f"no publisher of {topic} seen within {timeout_s} s"
+        time.sleep(0.1)
+
+
 @pytest.fixture(scope="module")
 def ros():
     client = RosClient()
@@ -121,7 +133,7 @@ def recorded(tmp_path_factory, ros):
         line = _read_line(peer, "published", timeout_s=200)  # the peer waits <= 120 s for the recorder
         wall_s = time.monotonic() - started
         published = {k: int(v) for k, v in (kv.split("=") for kv in line.split()[1:])}
-        hashes = {t: str(ros.node.get_publishers_info_by_topic(t)[0].topic_type_hash) for t in RELIABLE_TOPICS}
+        hashes = {t: _publisher_type_hash(ros.node, t) for t in RELIABLE_TOPICS}
         answer = ros.call(Trigger, "/vtap/recorder/stop", Trigger.Request())
         assert answer.success, answer.message
         assert recorder.poll() is None, "the recorder died"

@@ -10,7 +10,8 @@
 # with the lift in the first 30 % of the cycle, so that even after the 14 mm drop (53 ms of free fall) the bed rests
 # ~180 ms before it is read and lifted again. (Measured: at 4 Hz with the default 75 % lift the 14 mm drop leaves
 # 8 ms of rest, and the reading catches the bed still bouncing: Hausner ratios below 1, docs/sweeps.md.)
-# 12 points; about 12 minutes on 2 cores.
+# 12 points. Measured: 38m53s with one worker while two other sweeps and the test suite shared the 2 cores, 21 min
+# of CPU (so about 11 minutes on 2 idle cores). Result and plot: docs/sweeps.md.
 # --full: 3000 grains in a 28 mm cylinder (D/d = 14), 100 taps, 5 drops x 5 seeds (hours).
 name: drop_height
 description: Tapped density vs drop height (1-14 mm), monodisperse 2 mm soft glass, 3 seeds.

@@ -121,7 +121,8 @@ def run(args: argparse.Namespace) -> int:
     (out / "points.json").write_text(json.dumps(
         {"sweep": str(sweep.source), "full": sweep.full, "base": str(sweep.base_path),
          "points": [{"point_id": p.point_id, "seed": p.seed, "changes": p.changes} for p in points]}, indent=1))
-    where = args.scheduler or f"a LocalCluster ({f'{args.workers} workers' if args.workers else 'a worker per core'})"
+    workers = f"{args.workers} worker{'s' if args.workers != 1 else ''}" if args.workers else "a worker per core"
+    where = args.scheduler or f"a LocalCluster ({workers})"
     if not args.quiet:
         print(f"vtap sweep: {sweep.name}{' (full)' if sweep.full else ''}: {len(points)} point(s), "
               f"{len(points) - len(todo)} already done, on {where}; output {out}", file=sys.stderr)
