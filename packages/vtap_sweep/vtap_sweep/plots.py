@@ -79,8 +79,7 @@ def _triangle(ax: Any, labels: Sequence[str], corners: bool = True) -> None:
         ax.text(-0.03, -0.04, labels[0], ha="right", va="top")
         ax.text(1.03, -0.04, labels[1], ha="left", va="top")
         ax.text(0.5, SQRT3_2 + 0.03, labels[2], ha="center", va="bottom")
-    ax.set_xlabel(f"bottom: mass fraction of {labels[1]}; left edge: of {labels[2]}; the rest {labels[0]}",
-                  fontsize=8)
+    ax.set_xlabel(f"mass %: {labels[1]} along the bottom, {labels[2]} up the left edge", fontsize=8)
     ax.set_aspect("equal")
     ax.set_xticks([])
     ax.set_yticks([])

@@ -54,7 +54,7 @@ def _blend_labels(sweep: Any) -> List[str]:
 
     try:
         psd = load_any(sweep.base_path.read_text()).psd
-        diameters = list(getattr(psd, "diameters_m", None) or [])
+        diameters = list(psd.get("diameters_m") or [])
     except Exception:  # labels only: a base that does not load fails properly in run_sweep
         diameters = []
     if len(diameters) == 3:
