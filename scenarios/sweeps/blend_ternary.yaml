@@ -16,8 +16,9 @@
 #   radius and the engine stops the pour, measured), and the blow-up guard at 35 % of the smaller radius;
 # - 4 taps of 3 mm at 8 Hz (lift 40 % of the cycle, ~49 ms at rest before each reading) instead of 4 Hz: half the
 #   simulated time, the same drop;
-# - one seed per setting (8 points, 7-20 minutes each on one core: about an hour on 2 cores): differences below
-#   the seed-to-seed scatter of drop_height.yaml's beds (~0.5 % of the density) are not resolved.
+# - one seed per setting: differences below the seed-to-seed scatter of drop_height.yaml's beds (~0.5 % of the
+#   density) are not resolved. Measured: 8 points, 7-51 minutes each on one core (a pour that does not settle runs
+#   its full 3 s), 69m48s with two workers on the shared 2 cores. Results: docs/sweeps.md.
 # --full: the whole simplex at 10 % steps (every part >= 10 %: 36 blends) x both spreads x 3 seeds (216 points),
 # 30 g in the base's 36 mm cylinder on the paper's 3 mm / 4 Hz machine: a cluster job (--scheduler).
 name: blend_ternary
