@@ -15,7 +15,7 @@ import os
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Callable, Dict, List, Optional
+from typing import Any, Callable, Dict, List, Optional
 
 from vtap_scenario import FieldError, ScenarioError
 from vtap_sweep.point_run import result_path, run_point
@@ -48,38 +48,42 @@ class SweepOutcome:
     rows: List[Dict] = field(default_factory=list)          # one per finished point, in point order
     skipped: int = 0                                        # finished before this call
     failed: Dict[str, str] = field(default_factory=dict)    # point id -> error text
-    points: List[Point] = field(default_factory=list)
+
+
+@dataclass(frozen=True)
+class PlannedSweep:
+    """A sweep ready to run: its base scenario's text and its points, every one checked."""
+
+    base_yaml: str
+    points: List[Point]
 
 
 def pending(points: List[Point], out_dir: Path) -> List[Point]:
     return [p for p in points if not result_path(out_dir, p.point_id).exists()]
 
 
-def read_base(sweep: SweepFile) -> str:
-    """The base scenario's text, validated: a missing or invalid base is named as the sweep's `base` field."""
+def plan(sweep: SweepFile) -> PlannedSweep:
+    """Read and validate the base once (a missing or invalid base is named as the sweep's `base` field), expand
+    the points with ids that know the base, and check every point's scenario."""
     from vtap_scenario.variants import load_any
 
     try:
         text = sweep.base_path.read_text()
-        load_any(text)
+        base = load_any(text)
     except OSError as exc:
         raise FieldError("base", str(sweep.base_path), "a readable scenario file", exc.strerror or str(exc)) from None
     except ScenarioError as exc:
         raise FieldError("base", str(sweep.base_path), "a valid scenario", str(exc)) from None
-    return text
+    points = expand(sweep, base_key(base))
+    check_points(sweep, base, points)
+    return PlannedSweep(base_yaml=text, points=points)
 
 
-def sweep_points(sweep: SweepFile) -> List[Point]:
-    """The sweep's points, with ids that know the base scenario."""
-    return expand(sweep, base_key(read_base(sweep)))
-
-
-def check_points(sweep: SweepFile, points: List[Point]) -> None:
+def check_points(sweep: SweepFile, base: Any, points: List[Point]) -> None:
     """Build every point's scenario before anything runs, so that a bad value fails at once, naming the sweep
     parameter and the scenario field, instead of on a worker minutes later."""
-    from vtap_scenario.variants import load_any, with_changes
+    from vtap_scenario.variants import with_changes
 
-    base = load_any(read_base(sweep))
     index = {p.path: f"parameters[{i}]" for i, p in enumerate(sweep.parameters)}
     index.update({path: "set" for path in sweep.fixed})
     for point in points:
@@ -102,17 +106,18 @@ def check_points(sweep: SweepFile, points: List[Point]) -> None:
 
 
 def run_sweep(sweep: SweepFile, out_dir: Path, scheduler: Optional[str] = None, workers: Optional[int] = None,
-              progress: Optional[Progress] = None, threads_per_point: int = 1) -> SweepOutcome:
+              progress: Optional[Progress] = None, threads_per_point: int = 1,
+              planned: Optional[PlannedSweep] = None) -> SweepOutcome:
+    """Run the points not done yet; `planned` is plan(sweep) when the caller has it already."""
     from distributed import Client, LocalCluster, wait
     from distributed import TimeoutError as DaskTimeoutError
 
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
-    base_yaml = read_base(sweep)
-    points = expand(sweep, base_key(base_yaml))
-    check_points(sweep, points)
+    planned = planned or plan(sweep)
+    base_yaml, points = planned.base_yaml, planned.points
     todo = pending(points, out_dir)
-    outcome = SweepOutcome(skipped=len(points) - len(todo), points=points)
+    outcome = SweepOutcome(skipped=len(points) - len(todo))
     t0 = time.monotonic()
     if progress:
         progress(SweepProgress(outcome.skipped, 0, len(todo), 0, len(points), 0.0, None))

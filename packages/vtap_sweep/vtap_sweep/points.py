@@ -37,11 +37,9 @@ class Point:
         return {**self.fixed, **self.changes}
 
 
-def base_key(base_yaml: str) -> str:
+def base_key(base: Any) -> str:
     """The base scenario's identity: its normal form (defaults filled, comments gone), hashed."""
-    from vtap_scenario.variants import load_any
-
-    return hashlib.sha256(load_any(base_yaml).to_yaml().encode()).hexdigest()[:16]
+    return hashlib.sha256(base.to_yaml().encode()).hexdigest()[:16]
 
 
 def expand(sweep: SweepFile, base: str = "") -> List[Point]:

@@ -61,9 +61,6 @@ class SweepFile:
     fixed: Dict[str, Any] = field(default_factory=dict)   # `set:`, applied to every point
     description: str = ""
 
-    def parameter_kind(self, path: str) -> str:
-        return next(p.kind for p in self.parameters if p.path == path)
-
 
 _MISSING = "(missing)"
 

@@ -49,14 +49,10 @@ def _status(p: Any) -> str:
             f"{_fmt_s(p.elapsed_s)} elapsed, ETA {eta}")
 
 
-def _blend_labels(sweep: Any) -> List[str]:
+def _blend_labels(base_yaml: str) -> List[str]:
     from vtap_scenario.variants import load_any
 
-    try:
-        psd = load_any(sweep.base_path.read_text()).psd
-        diameters = list(psd.get("diameters_m") or [])
-    except Exception:  # labels only: a base that does not load fails properly in run_sweep
-        diameters = []
+    diameters = list(load_any(base_yaml).psd.get("diameters_m") or [])
     if len(diameters) == 3:
         return [f"{d * 1e3:g} mm" for d in diameters]
     return ["component 1", "component 2", "component 3"]
@@ -90,12 +86,11 @@ def _print_summary(groups: List[Any]) -> None:
 def run(args: argparse.Namespace) -> int:
     from vtap_scenario import FieldError
     from vtap_sweep import aggregate, plots, results_table, sweep_file
-    from vtap_sweep.execution import check_points, pending, run_sweep, sweep_points
+    from vtap_sweep.execution import pending, plan, run_sweep
 
-    for name, value in (("--workers", args.workers), ("--threads-per-point", args.threads_per_point)):
-        if value is not None and value < (0 if name == "--threads-per-point" else 1):
-            print(f"vtap sweep: {name} {value}: allowed an integer >= "
-                  f"{0 if name == '--threads-per-point' else 1}", file=sys.stderr)
+    for name, value, lowest in (("--workers", args.workers, 1), ("--threads-per-point", args.threads_per_point, 0)):
+        if value is not None and value < lowest:
+            print(f"vtap sweep: {name} {value}: allowed an integer >= {lowest}", file=sys.stderr)
             return 2
     if args.scheduler and not args.scheduler.startswith(("tcp://", "tls://", "inproc://", "ucx://")):
         print(f"vtap sweep: --scheduler {args.scheduler}: allowed a Dask scheduler address such as "
@@ -103,11 +98,11 @@ def run(args: argparse.Namespace) -> int:
         return 2
     try:
         sweep = sweep_file.load(args.sweep, full=args.full)
-        points = sweep_points(sweep)
-        check_points(sweep, points)
+        planned = plan(sweep)
     except (FieldError, ValueError) as exc:
         print(f"vtap sweep: {args.sweep}: {exc}", file=sys.stderr)
         return 2
+    points = planned.points
     out = Path(args.output) if args.output else Path("runs") / f"sweep-{sweep.name}{'-full' if args.full else ''}"
     todo = {p.point_id for p in pending(points, out)}
     if args.list:
@@ -130,14 +125,14 @@ def run(args: argparse.Namespace) -> int:
                          prefix="vtap sweep", label="", repeat_s=STATUS_REPEAT_S)
     with bar:
         outcome = run_sweep(sweep, out, scheduler=args.scheduler, workers=args.workers,
-                            threads_per_point=args.threads_per_point,
+                            threads_per_point=args.threads_per_point, planned=planned,
                             progress=lambda p: bar.update(p.done + p.failed, p.total, _status(p),
                                                           done_text=f"{p.done}/{p.total}"))
     if outcome.rows:
         tables = results_table.write(outcome.rows, out, sweep.collect)
         groups = aggregate.settings(outcome.rows)
         summary = aggregate.write_summary(groups, out)
-        figures = plots.write_plots(groups, out, _blend_labels(sweep))
+        figures = plots.write_plots(groups, out, _blend_labels(planned.base_yaml))
         print(f"vtap sweep: {sweep.name}: {len(outcome.rows)}/{len(points)} point(s) finished "
               f"({outcome.skipped} from earlier runs)")
         _print_summary(groups)
