@@ -88,8 +88,8 @@ def new_bed(kind: str, n: int, threads: int = 1):
     z0, parts = 0.0, []
     for k, band in enumerate(bands):
         height = insertion.region_height_for(band, radius, packing_fraction=INSERTION_PACKING_FRACTION)
-        parts.append(insertion.place_without_overlap(band, insertion.CylinderRegion(radius, z0, z0 + height),
-                                                     seed=4 + k))
+        xyz = insertion.place_without_overlap(band, insertion.CylinderRegion(radius, z0, z0 + height), seed=4 + k)
+        parts.append(xyz[insertion.spatial_order(xyz)])  # equal radii within a band: only positions need ordering
         z0 += height
     w.add_spheres(np.concatenate(parts), radii, material=m)
     w.dt_s = w.critical_dt_s()

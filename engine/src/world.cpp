@@ -277,7 +277,9 @@ void World::build_wall_candidates() {
 void World::build_pair_csr() {
     const std::size_t n = particles_.size();
     history_next_.assign(pairs_.size(), Vec3::Zero());
-    results_.assign(pairs_.size(), PairResult{Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), 0.0, 0.0});
+    pair_overlap_m_.assign(pairs_.size(), 0.0);
+    pair_normal_force_n_.assign(pairs_.size(), 0.0);
+    pair_loads_.clear();  // sized on first use (several threads only)
     results_valid_ = false;
     first_start_.assign(n + 1, 0);
     second_start_.assign(n + 1, 0);
@@ -298,8 +300,8 @@ std::vector<PairContactInfo> World::contacts() const {
     std::vector<PairContactInfo> out;
     if (!results_valid_) return out;
     for (std::size_t k = 0; k < pairs_.size(); ++k)
-        if (results_[k].overlap_m > 0.0)
-            out.push_back({pairs_[k].i, pairs_[k].j, results_[k].overlap_m, results_[k].normal_force_n});
+        if (pair_overlap_m_[k] > 0.0)
+            out.push_back({pairs_[k].i, pairs_[k].j, pair_overlap_m_[k], pair_normal_force_n_[k]});
     return out;
 }
 
@@ -315,8 +317,14 @@ Vec3 World::pair_history_m(std::uint32_t i, std::uint32_t j) const {
 // forces
 
 // flatten: inline the contact law (and its helpers) into the per-pair and per-grain loops.
+//
+// One thread: a single pass over the pairs adds each load to both grains at once (no per-pair result is stored).
+// Several threads: the loads go to one slot per pair, then every grain gathers its pairs through the CSR. Both give
+// each grain the same sum in the same order — gravity, the pairs (a, i) by ascending a, the pairs (i, b) by ascending
+// b, then its walls in (wall, feature) order — so the result is bit-identical for any thread count.
 template <class Law>
-__attribute__((flatten)) bool World::compute_forces(double history_dt_s, std::string* failure, std::size_t* bad_particle, double* bad_value) {
+__attribute__((flatten)) bool World::compute_forces(double history_dt_s, std::string* failure, std::size_t* bad_particle,
+                                                    double* bad_value) {
     Particles& P = particles_;
     const std::size_t n = P.size();
     const int threads = effective_threads();
@@ -329,25 +337,28 @@ __attribute__((flatten)) bool World::compute_forces(double history_dt_s, std::st
     const std::size_t n_materials = materials_.size();
     const MaterialPair* table = pair_table_.data();
     const double max_ratio = max_overlap_ratio_;
+    const CandidatePair* pairs = pairs_.data();
+    const Vec3* history_in = history_.data();
+    Vec3* history_out = history_next_.data();
+    double* overlap_out = pair_overlap_m_.data();
+    double* normal_force_out = pair_normal_force_n_.data();
+    double* force = P.force_n.data();
+    double* torque = P.torque_nm.data();
 
-    // ---- grain-grain: one result slot per candidate pair ----
-    const long long n_pairs = static_cast<long long>(pairs_.size());
-    std::uint32_t first_bad_pair = kNoPair;
-#pragma omp parallel for schedule(static) num_threads(threads) reduction(min : first_bad_pair)
-    for (long long k = 0; k < n_pairs; ++k) {
-        const std::uint32_t i = pairs_[k].i, j = pairs_[k].j;
-        PairResult& res = results_[k];
+    // The load of candidate pair k if its grains touch (false if apart: the spring is forgotten).
+    auto pair_load = [&](std::size_t k, PairLoad& load) -> bool {
+        const std::uint32_t i = pairs[k].i, j = pairs[k].j;
         const Vec3 d(x[3 * i] - x[3 * j], x[3 * i + 1] - x[3 * j + 1], x[3 * i + 2] - x[3 * j + 2]);
         const double sum_r = r[i] + r[j];
         const double d2 = d.squaredNorm();
         if (!(d2 < sum_r * sum_r)) {
-            res.overlap_m = 0.0;
-            res.normal_force_n = 0.0;
-            history_next_[k].setZero();  // separated: the spring is forgotten
-            continue;
+            overlap_out[k] = 0.0;
+            normal_force_out[k] = 0.0;
+            history_out[k].setZero();
+            return false;
         }
         const double dist = std::sqrt(d2);
-        const Vec3 normal = dist > 0.0 ? Vec3(d / dist) : Vec3(0.0, 0.0, 1.0);
+        const Vec3 normal = dist > 0.0 ? Vec3((1.0 / dist) * d) : Vec3(0.0, 0.0, 1.0);  // one division, not three
         const double overlap = sum_r - dist;
         const double arm_i = r[i] - 0.5 * overlap, arm_j = r[j] - 0.5 * overlap;
         const Vec3 wi(w[3 * i], w[3 * i + 1], w[3 * i + 2]), wj(w[3 * j], w[3 * j + 1], w[3 * j + 2]);
@@ -357,116 +368,165 @@ __attribute__((flatten)) bool World::compute_forces(double history_dt_s, std::st
         kin.v_rel_mps = Vec3(v[3 * i] - v[3 * j], v[3 * i + 1] - v[3 * j + 1], v[3 * i + 2] - v[3 * j + 2]) -
                         (arm_i * wi + arm_j * wj).cross(normal);
         kin.w_rel_radps = wi - wj;
-        kin.r_eff_m = r[i] * r[j] / sum_r;
-        kin.m_eff_kg = m[i] * m[j] / (m[i] + m[j]);
+        // R* = r_i r_j / (r_i + r_j) and m* = m_i m_j / (m_i + m_j) from one division
+        const double sum_m = m[i] + m[j];
+        const double inv_sums = 1.0 / (sum_r * sum_m);
+        kin.r_eff_m = r[i] * r[j] * sum_m * inv_sums;
+        kin.m_eff_kg = m[i] * m[j] * sum_r * inv_sums;
         kin.dt_s = history_dt_s;
-        Vec3 hist = history_[k];
+        Vec3 hist = history_in[k];
         const ContactForce f = Law::compute(table[mat[i] * n_materials + mat[j]], kin, hist);
-        history_next_[k] = hist;
+        history_out[k] = hist;
         const Vec3 lever_torque_dir = normal.cross(f.tangential_force_n);
-        res.force_on_i_n = f.force_on_i_n;
-        res.torque_on_i_nm = -arm_i * lever_torque_dir + f.rolling_torque_on_i_nm;
-        res.torque_on_j_nm = -arm_j * lever_torque_dir - f.rolling_torque_on_i_nm;
-        res.overlap_m = overlap;
-        res.normal_force_n = f.normal_force_n;
-        if (overlap > max_ratio * std::min(r[i], r[j]) && static_cast<std::uint32_t>(k) < first_bad_pair)
-            first_bad_pair = static_cast<std::uint32_t>(k);
-    }
+        load.force_on_i_n = f.force_on_i_n;
+        load.torque_on_i_nm = -arm_i * lever_torque_dir + f.rolling_torque_on_i_nm;
+        load.torque_on_j_nm = -arm_j * lever_torque_dir - f.rolling_torque_on_i_nm;
+        overlap_out[k] = overlap;
+        normal_force_out[k] = f.normal_force_n;
+        return true;
+    };
+    auto overloaded_pair = [&](std::size_t k) {
+        return overlap_out[k] > max_ratio * std::min(r[pairs[k].i], r[pairs[k].j]);
+    };
 
-    // ---- per grain: fixed-order sum of its pairs, then its wall contacts, plus gravity ----
+    // Grain i's wall contacts added to (f, t); their records appended to `records`. True if one overlaps too much.
     const Vec3 offset = trajectory_.offset_m(time_s_);
     const Vec3 wall_velocity = trajectory_.velocity_mps(time_s_);
-    int max_wall_contacts = 0;
+    int max_wall_contacts = 1;
     for (const auto& wall : walls_) max_wall_contacts = std::max(max_wall_contacts, wall->max_contacts_per_sphere());
-    std::vector<std::vector<WallContactRecord>> thread_records(threads);
-    const long long count = static_cast<long long>(n);
-    std::uint32_t first_bad_wall_grain = kNoPair;
-    double* force = P.force_n.data();
-    double* torque = P.torque_nm.data();
     const std::vector<WallContactRecord>& old_records = wall_records_;
     const std::vector<std::uint32_t>& old_start = wall_start_;
     const bool old_wall_valid = old_start.size() == n + 1;
-#pragma omp parallel num_threads(threads) reduction(min : first_bad_wall_grain)
-    {
-        std::vector<WallContactRecord>& mine = thread_records[omp_get_thread_num()];
-        std::vector<WallContact> buffer(std::max(1, max_wall_contacts));
-#pragma omp for schedule(static)
-        for (long long ii = 0; ii < count; ++ii) {
-            const std::uint32_t i = static_cast<std::uint32_t>(ii);
-            Vec3 f = m[i] * gravity_;
-            Vec3 t = Vec3::Zero();
-            for (std::uint32_t s = second_start_[i]; s < second_start_[i + 1]; ++s) {
-                const PairResult& res = results_[second_pairs_[s]];
-                if (res.overlap_m > 0.0) {
-                    f -= res.force_on_i_n;
-                    t += res.torque_on_j_nm;
-                }
-            }
-            for (std::uint32_t k = first_start_[i]; k < first_start_[i + 1]; ++k) {
-                const PairResult& res = results_[k];
-                if (res.overlap_m > 0.0) {
-                    f += res.force_on_i_n;
-                    t += res.torque_on_i_nm;
-                }
-            }
-            if (wall_candidate_start_[i] < wall_candidate_start_[i + 1]) {
-                const Vec3 centre(x[3 * i] - offset[0], x[3 * i + 1] - offset[1], x[3 * i + 2] - offset[2]);
-                const Vec3 vi(v[3 * i], v[3 * i + 1], v[3 * i + 2]);
-                const Vec3 wi(w[3 * i], w[3 * i + 1], w[3 * i + 2]);
-                for (std::uint32_t q = wall_candidate_start_[i]; q < wall_candidate_start_[i + 1]; ++q) {
-                    const std::size_t wall_id = wall_candidates_[q];
-                    const Wall& wall = *walls_[wall_id];
-                    const int found = wall.find_contacts(centre, r[i], buffer.data(), static_cast<int>(buffer.size()));
-                    for (int c = 0; c < found; ++c) {
-                        const WallContact& wc = buffer[c];
-                        const double arm = r[i] - 0.5 * wc.overlap_m;
-                        ContactKinematics kin;
-                        kin.normal = wc.normal;
-                        kin.overlap_m = wc.overlap_m;
-                        kin.v_rel_mps = vi - wall_velocity - arm * wi.cross(wc.normal);
-                        kin.w_rel_radps = wi;
-                        kin.r_eff_m = r[i];
-                        kin.m_eff_kg = m[i];
-                        kin.dt_s = history_dt_s;
-                        Vec3 hist = Vec3::Zero();
-                        if (old_wall_valid)
-                            for (std::uint32_t q = old_start[i]; q < old_start[i + 1]; ++q)
-                                if (old_records[q].wall == static_cast<std::int32_t>(wall_id) &&
-                                    old_records[q].feature == wc.feature) {
-                                    hist = old_records[q].history_m;
-                                    break;
-                                }
-                        const ContactForce cf = Law::compute(table[mat[i] * n_materials + wall.material], kin, hist);
-                        f += cf.force_on_i_n;
-                        t += -arm * wc.normal.cross(cf.tangential_force_n) + cf.rolling_torque_on_i_nm;
-                        mine.push_back(WallContactRecord{i, static_cast<std::int32_t>(wall_id), wc.feature, hist,
-                                                         wc.overlap_m, cf.normal_force_n});
-                        if (wc.overlap_m > max_ratio * r[i] && i < first_bad_wall_grain) first_bad_wall_grain = i;
-                    }
-                }
-            }
-            for (int k = 0; k < 3; ++k) {
-                force[3 * i + k] = f[k];
-                torque[3 * i + k] = t[k];
+    auto add_wall_contacts = [&](std::uint32_t i, Vec3& f, Vec3& t, std::vector<WallContactRecord>& records,
+                                 WallContact* buffer) -> bool {
+        bool overloaded = false;
+        const Vec3 centre(x[3 * i] - offset[0], x[3 * i + 1] - offset[1], x[3 * i + 2] - offset[2]);
+        const Vec3 vi(v[3 * i], v[3 * i + 1], v[3 * i + 2]);
+        const Vec3 wi(w[3 * i], w[3 * i + 1], w[3 * i + 2]);
+        for (std::uint32_t q = wall_candidate_start_[i]; q < wall_candidate_start_[i + 1]; ++q) {
+            const std::size_t wall_id = wall_candidates_[q];
+            const Wall& wall = *walls_[wall_id];
+            const int found = wall.find_contacts(centre, r[i], buffer, max_wall_contacts);
+            for (int c = 0; c < found; ++c) {
+                const WallContact& wc = buffer[c];
+                const double arm = r[i] - 0.5 * wc.overlap_m;
+                ContactKinematics kin;
+                kin.normal = wc.normal;
+                kin.overlap_m = wc.overlap_m;
+                kin.v_rel_mps = vi - wall_velocity - arm * wi.cross(wc.normal);
+                kin.w_rel_radps = wi;
+                kin.r_eff_m = r[i];
+                kin.m_eff_kg = m[i];
+                kin.dt_s = history_dt_s;
+                Vec3 hist = Vec3::Zero();
+                if (old_wall_valid)
+                    for (std::uint32_t o = old_start[i]; o < old_start[i + 1]; ++o)
+                        if (old_records[o].wall == static_cast<std::int32_t>(wall_id) &&
+                            old_records[o].feature == wc.feature) {
+                            hist = old_records[o].history_m;
+                            break;
+                        }
+                const ContactForce cf = Law::compute(table[mat[i] * n_materials + wall.material], kin, hist);
+                f += cf.force_on_i_n;
+                t += -arm * wc.normal.cross(cf.tangential_force_n) + cf.rolling_torque_on_i_nm;
+                records.push_back(WallContactRecord{i, static_cast<std::int32_t>(wall_id), wc.feature, hist,
+                                                    wc.overlap_m, cf.normal_force_n});
+                overloaded = overloaded || wc.overlap_m > max_ratio * r[i];
             }
         }
+        return overloaded;
+    };
+
+    // The new wall records go to the buffer of the evaluation before last (its content is no longer needed).
+    std::vector<WallContactRecord>& records = wall_records_prev_;
+    records.clear();
+    const long long n_pairs = static_cast<long long>(pairs_.size());
+    const long long count = static_cast<long long>(n);
+    std::uint32_t first_bad_pair = kNoPair;
+    std::uint32_t first_bad_wall_grain = kNoPair;
+    if (threads == 1) {
+        for (std::size_t i = 0; i < n; ++i) {
+            const Vec3 g = m[i] * gravity_;
+            for (int c = 0; c < 3; ++c) {
+                force[3 * i + c] = g[c];
+                torque[3 * i + c] = 0.0;
+            }
+        }
+        for (long long k = 0; k < n_pairs; ++k) {
+            PairLoad load;
+            if (!pair_load(k, load)) continue;
+            const std::uint32_t i = pairs[k].i, j = pairs[k].j;
+            for (int c = 0; c < 3; ++c) {
+                force[3 * i + c] += load.force_on_i_n[c];
+                force[3 * j + c] -= load.force_on_i_n[c];
+                torque[3 * i + c] += load.torque_on_i_nm[c];
+                torque[3 * j + c] += load.torque_on_j_nm[c];
+            }
+            if (first_bad_pair == kNoPair && overloaded_pair(k)) first_bad_pair = static_cast<std::uint32_t>(k);
+        }
+        std::vector<WallContact> buffer(max_wall_contacts);
+        for (std::uint32_t i = 0; i < n; ++i) {
+            if (wall_candidate_start_[i] == wall_candidate_start_[i + 1]) continue;
+            Vec3 f(force[3 * i], force[3 * i + 1], force[3 * i + 2]), t(torque[3 * i], torque[3 * i + 1], torque[3 * i + 2]);
+            if (add_wall_contacts(i, f, t, records, buffer.data()) && first_bad_wall_grain == kNoPair)
+                first_bad_wall_grain = i;
+            for (int c = 0; c < 3; ++c) {
+                force[3 * i + c] = f[c];
+                torque[3 * i + c] = t[c];
+            }
+        }
+    } else {
+        if (pair_loads_.size() != pairs_.size()) pair_loads_.resize(pairs_.size());
+        PairLoad* loads = pair_loads_.data();
+#pragma omp parallel for schedule(static) num_threads(threads) reduction(min : first_bad_pair)
+        for (long long k = 0; k < n_pairs; ++k)
+            if (pair_load(k, loads[k]) && overloaded_pair(k) && static_cast<std::uint32_t>(k) < first_bad_pair)
+                first_bad_pair = static_cast<std::uint32_t>(k);
+
+        thread_wall_records_.resize(threads);
+#pragma omp parallel num_threads(threads) reduction(min : first_bad_wall_grain)
+        {
+            std::vector<WallContactRecord>& mine = thread_wall_records_[omp_get_thread_num()];
+            mine.clear();
+            std::vector<WallContact> buffer(max_wall_contacts);
+#pragma omp for schedule(static)
+            for (long long ii = 0; ii < count; ++ii) {
+                const std::uint32_t i = static_cast<std::uint32_t>(ii);
+                Vec3 f = m[i] * gravity_;
+                Vec3 t = Vec3::Zero();
+                for (std::uint32_t s = second_start_[i]; s < second_start_[i + 1]; ++s) {
+                    const std::uint32_t k = second_pairs_[s];
+                    if (overlap_out[k] > 0.0) {
+                        f -= loads[k].force_on_i_n;
+                        t += loads[k].torque_on_j_nm;
+                    }
+                }
+                for (std::uint32_t k = first_start_[i]; k < first_start_[i + 1]; ++k)
+                    if (overlap_out[k] > 0.0) {
+                        f += loads[k].force_on_i_n;
+                        t += loads[k].torque_on_i_nm;
+                    }
+                if (wall_candidate_start_[i] < wall_candidate_start_[i + 1] &&
+                    add_wall_contacts(i, f, t, mine, buffer.data()) && i < first_bad_wall_grain)
+                    first_bad_wall_grain = i;
+                for (int c = 0; c < 3; ++c) {
+                    force[3 * i + c] = f[c];
+                    torque[3 * i + c] = t[c];
+                }
+            }
+        }
+        // Static schedule: thread k handled the k-th contiguous block of grains, so concatenating in thread order
+        // keeps the records sorted by grain whatever the thread count.
+        for (const auto& mine : thread_wall_records_) records.insert(records.end(), mine.begin(), mine.end());
     }
-    // Static schedule: thread k handled the k-th contiguous block of grains, so concatenating in thread order keeps
-    // the records sorted by grain whatever the thread count.
-    std::vector<WallContactRecord> records;
-    std::size_t total = 0;
-    for (const auto& tr : thread_records) total += tr.size();
-    records.reserve(total);
-    for (const auto& tr : thread_records) records.insert(records.end(), tr.begin(), tr.end());
-    std::vector<std::uint32_t> start(n + 1, 0);
+    std::vector<std::uint32_t>& start = wall_start_prev_;
+    start.assign(n + 1, 0);
     for (const auto& rec : records) ++start[rec.particle + 1];
     for (std::size_t i = 0; i < n; ++i) start[i + 1] += start[i];
     // The previous evaluation's springs and wall records stay in the *_next_ / *_prev_ buffers until the next
     // evaluation: a failed step swaps them back (undo_last_force_evaluation) instead of copying every step.
     wall_records_prev_.swap(wall_records_);
     wall_start_prev_.swap(wall_start_);
-    wall_records_.swap(records);
-    wall_start_.swap(start);
     history_.swap(history_next_);
     results_valid_ = true;
 
@@ -474,12 +534,13 @@ __attribute__((flatten)) bool World::compute_forces(double history_dt_s, std::st
         // Report the pair overlap if any (lowest pair index), else the wall overlap (lowest grain index).
         if (first_bad_pair != kNoPair) {
             const auto& p = pairs_[first_bad_pair];
-            const double ratio = results_[first_bad_pair].overlap_m / std::min(r[p.i], r[p.j]);
+            const double overlap = pair_overlap_m_[first_bad_pair];
+            const double ratio = overlap / std::min(r[p.i], r[p.j]);
             *bad_particle = p.i;
             *bad_value = ratio;
             *failure = "overlap of particles " + std::to_string(p.i) + " and " + std::to_string(p.j) + " = " +
-                       fmt(results_[first_bad_pair].overlap_m) + " m is " + fmt(ratio) +
-                       " of the smaller radius, above max_overlap_ratio = " + fmt(max_ratio);
+                       fmt(overlap) + " m is " + fmt(ratio) + " of the smaller radius, above max_overlap_ratio = " +
+                       fmt(max_ratio);
         } else {
             const std::uint32_t i = first_bad_wall_grain;
             double worst = 0.0;
@@ -559,12 +620,14 @@ void World::run_steps(std::uint64_t n_steps) {
     std::vector<double> old_z;
     if (!flux_planes_.empty()) old_z.resize(n);
 
+    // (filled inside the first half kick, in parallel, instead of five serial copies per step)
+    saved_x.resize(3 * n);
+    saved_v.resize(3 * n);
+    saved_w.resize(3 * n);
+    saved_f.resize(3 * n);
+    saved_t.resize(3 * n);
+
     for (std::uint64_t s = 0; s < n_steps; ++s) {
-        saved_x = P.position_m;
-        saved_v = P.velocity_mps;
-        saved_w = P.angular_velocity_radps;
-        saved_f = P.force_n;
-        saved_t = P.torque_nm;
         bool forces_computed = false;
         const double saved_time = time_s_;
         bool pairs_replaced = false;
@@ -589,11 +652,21 @@ void World::run_steps(std::uint64_t n_steps) {
             const double* inv_m = P.inverse_mass_pkg.data();
             const double* inertia = P.moment_of_inertia_kgm2.data();
             const double* ref = track ? detector_.reference_xyz() : nullptr;
+            double* keep_x = saved_x.data();
+            double* keep_v = saved_v.data();
+            double* keep_w = saved_w.data();
+            double* keep_f = saved_f.data();
+            double* keep_t = saved_t.data();
 #pragma omp parallel for schedule(static) num_threads(threads) reduction(min : bad_x) reduction(max : worst2)
             for (long long i = 0; i < count; ++i) {
                 const double a = half * inv_m[i];
                 const double b = half / inertia[i];
                 for (int k = 0; k < 3; ++k) {
+                    keep_x[3 * i + k] = x[3 * i + k];
+                    keep_v[3 * i + k] = v[3 * i + k];
+                    keep_w[3 * i + k] = w[3 * i + k];
+                    keep_f[3 * i + k] = f[3 * i + k];
+                    keep_t[3 * i + k] = t[3 * i + k];
                     v[3 * i + k] += a * f[3 * i + k];
                     w[3 * i + k] += b * t[3 * i + k];
                     x[3 * i + k] += dt * v[3 * i + k];

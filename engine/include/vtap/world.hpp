@@ -153,12 +153,10 @@ public:
 private:
     // Registers a validated wall with its checkpoint description; the common tail of add_plane/cylinder/cone.
     int attach_wall(std::unique_ptr<Wall> wall, WallSpec spec, int material);
-    struct PairResult {
+    struct PairLoad {  // what a touching pair adds to its grains (j gets −force_on_i_n)
         Vec3 force_on_i_n;
         Vec3 torque_on_i_nm;
         Vec3 torque_on_j_nm;
-        double overlap_m;  // > 0 touching, else 0
-        double normal_force_n;
     };
 
     template <class Law> void run_steps(std::uint64_t n);
@@ -196,7 +194,10 @@ private:
     std::vector<CandidatePair> pairs_;
     std::vector<Vec3> history_;
     std::vector<Vec3> history_next_;
-    std::vector<PairResult> results_;
+    std::vector<double> pair_overlap_m_;       // per pair, of the last evaluation: > 0 touching, else 0
+    std::vector<double> pair_normal_force_n_;  // per pair, of the last evaluation
+    std::vector<PairLoad> pair_loads_;         // per pair; used only when several threads share the evaluation
+    std::vector<std::vector<WallContactRecord>> thread_wall_records_;  // per thread, reused between evaluations
     std::vector<std::uint32_t> first_start_;    // pairs with i as first index: [first_start_[i], first_start_[i+1])
     std::vector<std::uint32_t> second_start_;   // pairs with i as second index: second_pairs_[second_start_[i] ...]
     std::vector<std::uint32_t> second_pairs_;
@@ -209,7 +210,7 @@ private:
     std::vector<WallContactRecord> wall_records_prev_;  // the evaluation before (rollback of a failed step)
     std::vector<std::uint32_t> wall_start_prev_;
     bool forces_valid_ = false;   // force_n / torque_nm hold the forces of the current state
-    bool results_valid_ = false;  // results_ / wall_records_ belong to the current state (contacts())
+    bool results_valid_ = false;  // pair_overlap_m_ / wall_records_ belong to the current state (contacts())
 
     friend struct CheckpointAccess;
 };

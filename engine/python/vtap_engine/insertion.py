@@ -7,6 +7,8 @@ near a packing fraction of 0.38 and is slow well before; ask for about 0.25 (reg
     >>> from vtap_engine import insertion
     >>> h = insertion.region_height_for(radii, radius_m=0.018)
     >>> xyz = insertion.place_without_overlap(radii, insertion.CylinderRegion(0.018, 0.0, h), seed=3)
+    >>> order = insertion.spatial_order(xyz)          # number the grains along a space-filling curve
+    >>> w.add_spheres(xyz[order], radii[order], material=m)
 """
 
 from __future__ import annotations
@@ -18,7 +20,7 @@ import numpy as np
 
 from . import _core
 
-__all__ = ["CylinderRegion", "BoxRegion", "place_without_overlap", "region_height_for"]
+__all__ = ["CylinderRegion", "BoxRegion", "place_without_overlap", "region_height_for", "spatial_order"]
 
 
 @dataclass(frozen=True)
@@ -77,3 +79,39 @@ def region_height_for(radii_m: Sequence[float] | np.ndarray, radius_m: float, pa
     """Height (m) of a cylinder of radius radius_m holding these grains at packing_fraction, plus one largest
     diameter (so the biggest grains fit fully inside): the column a pour needs. packing_fraction in (0, 0.5]."""
     return float(_core.region_height_for_m(_radii(radii_m), float(radius_m), float(packing_fraction)))
+
+
+_MORTON_BITS = 21  # per axis: 3 x 21 bits fill a uint64 key; 2**21 cells per axis resolve 1e7 grains easily
+
+
+def _spread_bits(v: np.ndarray) -> np.ndarray:
+    """The low 21 bits of v moved to every third bit position (the Morton interleave, vectorised)."""
+    v = v & np.uint64(0x1FFFFF)
+    for shift, mask in ((32, 0x1F00000000FFFF), (16, 0x1F0000FF0000FF), (8, 0x100F00F00F00F00F),
+                        (4, 0x10C30C30C30C30C3), (2, 0x1249249249249249)):
+        v = (v | (v << np.uint64(shift))) & np.uint64(mask)
+    return v
+
+
+def spatial_order(positions_m: Sequence[Sequence[float]] | np.ndarray) -> np.ndarray:
+    """The permutation that numbers points along a Morton (Z-order) curve over their bounding box.
+
+    Grains that are neighbours in space then sit near each other in the engine's arrays, so the contact loop reads
+    memory that is already in cache once a bed outgrows the cache (LAMMPS and LIGGGHTS sort their atoms spatially
+    for the same reason; docs/performance.md has the measured effect). Apply it to every per-grain
+    array before add_spheres; a freshly sampled PSD has no meaningful order, so nothing is lost. Deterministic
+    (ties keep their input order)."""
+    xyz = np.asarray(positions_m, dtype=np.float64)
+    if xyz.ndim != 2 or xyz.shape[1] != 3:
+        raise ValueError(f"positions_m has shape {xyz.shape}; allowed: (N, 3)")
+    if xyz.shape[0] == 0:
+        return np.zeros(0, dtype=np.int64)
+    if not np.all(np.isfinite(xyz)):
+        raise ValueError("positions_m has non-finite entries; allowed: finite coordinates")
+    lo = xyz.min(axis=0)
+    span = float((xyz.max(axis=0) - lo).max())
+    scale = (2**_MORTON_BITS - 1) / span if span > 0 else 0.0
+    cells = np.floor((xyz - lo) * scale).astype(np.uint64)
+    key = _spread_bits(cells[:, 0]) | (_spread_bits(cells[:, 1]) << np.uint64(1)) | \
+        (_spread_bits(cells[:, 2]) << np.uint64(2))
+    return np.argsort(key, kind="stable")

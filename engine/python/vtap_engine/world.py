@@ -64,9 +64,10 @@ class World(_core.World):
         if radii.size == 0:
             return np.zeros(0, dtype=np.int64)
         positions = _insertion.place_without_overlap(radii, region, seed=place_seed, min_gap_m=min_gap_m)
+        order = _insertion.spatial_order(positions)  # neighbours in space become neighbours in memory
+        radii, positions, classes = radii[order], positions[order], np.asarray(classes)[order]
         if not by_class:
             return self.add_spheres(positions, radii, material=material, species=int(species))
-        classes = np.asarray(classes)
         indices = []
         for c in np.unique(classes):
             sel = classes == c

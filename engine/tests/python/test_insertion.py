@@ -41,3 +41,26 @@ def test_box_placement_and_errors():
         insertion.place_without_overlap(radii, (0, 1), seed=2)
     with pytest.raises(ValueError, match="radii_m"):
         insertion.place_without_overlap(np.array([1e-3, -1e-3]), box)
+
+
+def test_spatial_order_is_a_permutation_that_keeps_neighbours_close():
+    radii = np.full(3000, 1e-3)
+    xyz = insertion.place_without_overlap(radii, insertion.CylinderRegion(0.018, 0.0, 0.05), seed=2)
+    order = insertion.spatial_order(xyz)
+    assert np.array_equal(np.sort(order), np.arange(len(xyz)))
+    assert np.array_equal(order, insertion.spatial_order(xyz))  # deterministic
+    # Locality: consecutive grains along the curve are much closer than consecutive grains of the random
+    # insertion order (for points filling a 3D region, Morton order's mean step is a few grain spacings; random
+    # order's is a fraction of the region size). A factor 4 leaves room for the curve's long jumps.
+    step_sorted = np.linalg.norm(np.diff(xyz[order], axis=0), axis=1).mean()
+    step_random = np.linalg.norm(np.diff(xyz, axis=0), axis=1).mean()
+    assert step_sorted < step_random / 4
+
+
+def test_spatial_order_edge_cases_and_errors():
+    assert insertion.spatial_order(np.zeros((0, 3))).size == 0
+    assert np.array_equal(insertion.spatial_order(np.zeros((4, 3))), np.arange(4))  # ties keep their order
+    with pytest.raises(ValueError, match=r"shape \(4, 2\)"):
+        insertion.spatial_order(np.zeros((4, 2)))
+    with pytest.raises(ValueError, match="non-finite"):
+        insertion.spatial_order([[0.0, 0.0, np.nan]])

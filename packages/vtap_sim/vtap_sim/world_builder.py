@@ -120,7 +120,8 @@ def plan_fill(scenario: Scenario, fill: Optional[Fill] = None, psd: Optional[Psd
     except (ValueError, RuntimeError) as exc:
         raise FieldError(amount_field, amount, "a fill that fits without overlap in its insertion column",
                          f"{exc} (raise fill.column.height_m or lower fill.column.packing_fraction)") from None
-    return FillPlan(radii_m=radii, positions_m=positions, material=fill.material, column_bottom_m=bottom,
+    order = ve.insertion.spatial_order(positions)  # neighbours in space become neighbours in memory (faster steps)
+    return FillPlan(radii_m=radii[order], positions_m=positions[order], material=fill.material, column_bottom_m=bottom,
                     column_top_m=top)
 
 
