@@ -38,6 +38,9 @@ std::string fmt3(const Vec3& v) { return "(" + fmt(v[0]) + ", " + fmt(v[1]) + ",
 
 constexpr std::uint32_t kNoPair = std::numeric_limits<std::uint32_t>::max();
 
+// Above this share of pairs crossing thread blocks, all pairs go through slots (see compute_forces).
+constexpr double kMaxCrossingPairFraction = 0.25;
+
 }  // namespace
 
 // ------------------------------------------------------------------------------------------------------------
@@ -274,8 +277,23 @@ void World::build_wall_candidates() {
     }
 }
 
+double World::crossing_pair_fraction(int blocks) const {
+    if (crossing_blocks_ != blocks) {
+        const std::size_t n = particles_.size();
+        std::size_t crossing = 0;
+        for (int b = 0; b < blocks; ++b) {
+            const std::size_t g0 = n * b / blocks, g1 = n * (b + 1) / blocks;
+            for (std::size_t k = first_start_[g0]; k < first_start_[g1]; ++k) crossing += pairs_[k].j >= g1;
+        }
+        crossing_fraction_ = pairs_.empty() ? 0.0 : static_cast<double>(crossing) / static_cast<double>(pairs_.size());
+        crossing_blocks_ = blocks;
+    }
+    return crossing_fraction_;
+}
+
 void World::build_pair_csr() {
     const std::size_t n = particles_.size();
+    crossing_blocks_ = 0;  // the crossing fraction is recounted for the new pairs
     history_next_.assign(pairs_.size(), Vec3::Zero());
     pair_overlap_m_.assign(pairs_.size(), 0.0);
     pair_normal_force_n_.assign(pairs_.size(), 0.0);
@@ -318,10 +336,12 @@ Vec3 World::pair_history_m(std::uint32_t i, std::uint32_t j) const {
 
 // flatten: inline the contact law (and its helpers) into the per-pair and per-grain loops.
 //
-// One thread: a single pass over the pairs adds each load to both grains at once (no per-pair result is stored).
-// Several threads: the loads go to one slot per pair, then every grain gathers its pairs through the CSR. Both give
-// each grain the same sum in the same order — gravity, the pairs (a, i) by ascending a, the pairs (i, b) by ascending
-// b, then its walls in (wall, feature) order — so the result is bit-identical for any thread count.
+// Each thread owns a contiguous block of grains and the pairs (i, j) with i in it. A pair inside the block is computed
+// once and its load added to both grains at once; a pair reaching into a later block is computed first (phase 1) and
+// its load kept in a slot, which the later block adds before its own pairs. Every grain so gets the same sum in the
+// same order — gravity, the pairs (a, i) by ascending a, the pairs (i, b) by ascending b, then its walls in (wall,
+// feature) order — whatever the number of blocks: results are bit-identical for any thread count. Grains numbered
+// along a space-filling curve (insertion.spatial_order) keep the pairs crossing blocks few.
 template <class Law>
 __attribute__((flatten)) bool World::compute_forces(double history_dt_s, std::string* failure, std::size_t* bad_particle,
                                                     double* bad_value) {
@@ -440,85 +460,92 @@ __attribute__((flatten)) bool World::compute_forces(double history_dt_s, std::st
     // The new wall records go to the buffer of the evaluation before last (its content is no longer needed).
     std::vector<WallContactRecord>& records = wall_records_prev_;
     records.clear();
-    const long long n_pairs = static_cast<long long>(pairs_.size());
-    const long long count = static_cast<long long>(n);
+    if (threads > 1 && pair_loads_.size() != pairs_.size()) pair_loads_.resize(pairs_.size());
+    PairLoad* loads = pair_loads_.data();
+    thread_wall_records_.resize(threads);
     std::uint32_t first_bad_pair = kNoPair;
     std::uint32_t first_bad_wall_grain = kNoPair;
-    if (threads == 1) {
-        for (std::size_t i = 0; i < n; ++i) {
-            const Vec3 g = m[i] * gravity_;
-            for (int c = 0; c < 3; ++c) {
-                force[3 * i + c] = g[c];
-                torque[3 * i + c] = 0.0;
-            }
-        }
-        for (long long k = 0; k < n_pairs; ++k) {
-            PairLoad load;
-            if (!pair_load(k, load)) continue;
-            const std::uint32_t i = pairs[k].i, j = pairs[k].j;
-            for (int c = 0; c < 3; ++c) {
-                force[3 * i + c] += load.force_on_i_n[c];
-                force[3 * j + c] -= load.force_on_i_n[c];
-                torque[3 * i + c] += load.torque_on_i_nm[c];
-                torque[3 * j + c] += load.torque_on_j_nm[c];
-            }
-            if (first_bad_pair == kNoPair && overloaded_pair(k)) first_bad_pair = static_cast<std::uint32_t>(k);
-        }
-        std::vector<WallContact> buffer(max_wall_contacts);
-        for (std::uint32_t i = 0; i < n; ++i) {
-            if (wall_candidate_start_[i] == wall_candidate_start_[i + 1]) continue;
-            Vec3 f(force[3 * i], force[3 * i + 1], force[3 * i + 2]), t(torque[3 * i], torque[3 * i + 1], torque[3 * i + 2]);
-            if (add_wall_contacts(i, f, t, records, buffer.data()) && first_bad_wall_grain == kNoPair)
-                first_bad_wall_grain = i;
-            for (int c = 0; c < 3; ++c) {
-                force[3 * i + c] = f[c];
-                torque[3 * i + c] = t[c];
-            }
-        }
-    } else {
-        if (pair_loads_.size() != pairs_.size()) pair_loads_.resize(pairs_.size());
-        PairLoad* loads = pair_loads_.data();
-#pragma omp parallel for schedule(static) num_threads(threads) reduction(min : first_bad_pair)
-        for (long long k = 0; k < n_pairs; ++k)
-            if (pair_load(k, loads[k]) && overloaded_pair(k) && static_cast<std::uint32_t>(k) < first_bad_pair)
+    // Grains numbered at random (not along a curve) make most pairs cross blocks; then every pair goes through a
+    // slot (phase 1 computes all of them in parallel), which is the faster schedule for such beds.
+    const bool all_slots = threads > 1 && crossing_pair_fraction(threads) > kMaxCrossingPairFraction;
+    int blocks_used = 1;
+#pragma omp parallel num_threads(threads) reduction(min : first_bad_pair, first_bad_wall_grain)
+    {
+        // One contiguous block of grains (and so of pairs, sorted by i) per thread.
+        const int blocks = omp_get_num_threads();
+        const int block = omp_get_thread_num();
+        if (block == 0) blocks_used = blocks;
+        const std::size_t g0 = n * block / blocks, g1 = n * (block + 1) / blocks;
+        const bool slots_for_all = all_slots && blocks > 1;
+        auto overload = [&](std::size_t k) {
+            if (overloaded_pair(k) && static_cast<std::uint32_t>(k) < first_bad_pair)
                 first_bad_pair = static_cast<std::uint32_t>(k);
-
-        thread_wall_records_.resize(threads);
-#pragma omp parallel num_threads(threads) reduction(min : first_bad_wall_grain)
-        {
-            std::vector<WallContactRecord>& mine = thread_wall_records_[omp_get_thread_num()];
-            mine.clear();
-            std::vector<WallContact> buffer(max_wall_contacts);
-#pragma omp for schedule(static)
-            for (long long ii = 0; ii < count; ++ii) {
-                const std::uint32_t i = static_cast<std::uint32_t>(ii);
-                Vec3 f = m[i] * gravity_;
-                Vec3 t = Vec3::Zero();
-                for (std::uint32_t s = second_start_[i]; s < second_start_[i + 1]; ++s) {
-                    const std::uint32_t k = second_pairs_[s];
+        };
+        // Phase 1: the pairs reaching into a later block (or all pairs); their loads wait in slots.
+        if (blocks > 1) {
+            for (std::size_t k = first_start_[g0]; k < first_start_[g1]; ++k)
+                if ((slots_for_all || pairs[k].j >= g1) && pair_load(k, loads[k])) overload(k);
+        }
+#pragma omp barrier
+        // Phase 2: every grain starts with gravity and the loads from earlier blocks (pairs (a, g), ascending a);
+        // then the block's own pairs in order, each added to both grains; a grain is complete once its own pairs
+        // are done, and its wall contacts come last.
+        for (std::size_t g = g0; g < g1; ++g) {
+            Vec3 f = m[g] * gravity_;
+            Vec3 t = Vec3::Zero();
+            if (blocks > 1)
+                for (std::uint32_t q = second_start_[g]; q < second_start_[g + 1]; ++q) {
+                    const std::uint32_t k = second_pairs_[q];
+                    if (!slots_for_all && pairs[k].i >= g0) break;
                     if (overlap_out[k] > 0.0) {
                         f -= loads[k].force_on_i_n;
                         t += loads[k].torque_on_j_nm;
                     }
                 }
-                for (std::uint32_t k = first_start_[i]; k < first_start_[i + 1]; ++k)
-                    if (overlap_out[k] > 0.0) {
-                        f += loads[k].force_on_i_n;
-                        t += loads[k].torque_on_i_nm;
-                    }
-                if (wall_candidate_start_[i] < wall_candidate_start_[i + 1] &&
-                    add_wall_contacts(i, f, t, mine, buffer.data()) && i < first_bad_wall_grain)
-                    first_bad_wall_grain = i;
-                for (int c = 0; c < 3; ++c) {
-                    force[3 * i + c] = f[c];
-                    torque[3 * i + c] = t[c];
-                }
+            for (int c = 0; c < 3; ++c) {
+                force[3 * g + c] = f[c];
+                torque[3 * g + c] = t[c];
             }
         }
-        // Static schedule: thread k handled the k-th contiguous block of grains, so concatenating in thread order
-        // keeps the records sorted by grain whatever the thread count.
-        for (const auto& mine : thread_wall_records_) records.insert(records.end(), mine.begin(), mine.end());
+        std::vector<WallContactRecord>& mine = thread_wall_records_[block];
+        mine.clear();
+        std::vector<WallContact> buffer(max_wall_contacts);
+        for (std::size_t i = g0; i < g1; ++i) {
+            for (std::size_t k = first_start_[i]; k < first_start_[i + 1]; ++k) {
+                const std::uint32_t j = pairs[k].j;
+                if (slots_for_all || j >= g1) {  // computed in phase 1
+                    if (overlap_out[k] > 0.0)
+                        for (int c = 0; c < 3; ++c) {
+                            force[3 * i + c] += loads[k].force_on_i_n[c];
+                            torque[3 * i + c] += loads[k].torque_on_i_nm[c];
+                        }
+                    continue;
+                }
+                PairLoad load;
+                if (!pair_load(k, load)) continue;
+                for (int c = 0; c < 3; ++c) {
+                    force[3 * i + c] += load.force_on_i_n[c];
+                    force[3 * j + c] -= load.force_on_i_n[c];
+                    torque[3 * i + c] += load.torque_on_i_nm[c];
+                    torque[3 * j + c] += load.torque_on_j_nm[c];
+                }
+                overload(k);
+            }
+            if (wall_candidate_start_[i] == wall_candidate_start_[i + 1]) continue;
+            Vec3 f(force[3 * i], force[3 * i + 1], force[3 * i + 2]);
+            Vec3 t(torque[3 * i], torque[3 * i + 1], torque[3 * i + 2]);
+            if (add_wall_contacts(static_cast<std::uint32_t>(i), f, t, mine, buffer.data()) &&
+                i < first_bad_wall_grain)
+                first_bad_wall_grain = static_cast<std::uint32_t>(i);
+            for (int c = 0; c < 3; ++c) {
+                force[3 * i + c] = f[c];
+                torque[3 * i + c] = t[c];
+            }
+        }
     }
+    // Blocks are contiguous and ascending, so concatenating in block order keeps the records sorted by grain.
+    for (int block = 0; block < blocks_used; ++block)
+        records.insert(records.end(), thread_wall_records_[block].begin(), thread_wall_records_[block].end());
     std::vector<std::uint32_t>& start = wall_start_prev_;
     start.assign(n + 1, 0);
     for (const auto& rec : records) ++start[rec.particle + 1];

@@ -11,7 +11,7 @@ import vtap_engine as ve
 R = 1e-3
 
 
-def dense_lattice_world(threads=1, n_side=10, model="hertz_mindlin", seed=3):
+def dense_lattice_world(threads=1, n_side=10, model="hertz_mindlin", seed=3, shuffled=False):
     """n_side^3 grains (radii 0.95-1.05 mm) on a jittered cubic lattice, each slightly pressed against its neighbours
     (dense from the first step: ~6 contacts per grain), in a closed cylinder, under gravity; plus a tap trajectory
     and a flux plane so every part of the state is in play."""
@@ -25,6 +25,8 @@ def dense_lattice_world(threads=1, n_side=10, model="hertz_mindlin", seed=3):
     xyz[:, 2] += (n_side - 1) / 2 * spacing + R  # bottom layer resting on the floor z = 0
     xyz += rng.uniform(-0.0005 * R, 0.0005 * R, xyz.shape)
     radii = R * rng.uniform(1.001, 1.003, len(xyz))
+    if shuffled:  # grains numbered at random: most pairs cross the threads' blocks (the all-slots schedule)
+        xyz = xyz[rng.permutation(len(xyz))]
     # the cylinder touches the lattice's corner columns; the closed bottom and an extra plane both carry the floor
     w.add_cylinder(radius_m=(n_side - 1) / 2 * spacing * math.sqrt(2) + R, z_bottom_m=0.0, height_m=0.1,
                    closed_bottom=True, material=m)
@@ -51,10 +53,13 @@ def assert_identical(a, b):
             assert np.array_equal(a[d][k], b[d][k]), (d, k)
 
 
-# Exact equality is the requirement: the per-pair results are summed per grain in a fixed order.
-def test_thread_count_invariance_bit_identical():
-    w1 = dense_lattice_world(threads=1)
-    w2 = dense_lattice_world(threads=2)
+# Exact equality is the requirement: the per-pair loads are summed per grain in a fixed order. Lattice order keeps
+# most pairs inside a thread's block of grains; shuffled numbering sends them through slots; 3 threads make blocks
+# that split the lattice's rows unevenly.
+@pytest.mark.parametrize("shuffled, threads", [(False, 2), (True, 2), (False, 3)])
+def test_thread_count_invariance_bit_identical(shuffled, threads):
+    w1 = dense_lattice_world(threads=1, shuffled=shuffled)
+    w2 = dense_lattice_world(threads=threads, shuffled=shuffled)
     w1.step(100)
     w2.step(100)
     assert w1.coordination_number() > 3.0  # the bed is dense: the test exercises the pair summation
