@@ -3,6 +3,7 @@ import math
 import pathlib
 import sys
 
+import numpy as np
 import pytest
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent.parent / "engine" / "bench"))
@@ -41,3 +42,39 @@ def test_tangential_damping_scale_is_sqrt_of_mindlin_over_hertz_stiffness():
 def test_an_unreachable_tsuji_alpha_is_refused():
     with pytest.raises(ValueError, match="beta"):
         damping_map.lammps_tsuji_restitution(5.0)
+
+
+
+def _bed(radii):
+    from peers.problem import Bed, Material
+
+    n = len(radii)
+    return Bed(positions_m=np.zeros((n, 3)), velocities_mps=np.zeros((n, 3)), spins_radps=np.zeros((n, 3)),
+               radii_m=np.asarray(radii, dtype=float), material=Material(2500.0, 5e6, 0.3, 0.5, 0.5),
+               cylinder_radius_m=0.018, dt_s=1e-6)
+
+
+def test_lammps_bins_equal_grains_and_uses_multi_collections_for_the_trimodal_mix():
+    from peers import decks
+
+    assert decks.lammps_neighbor(_bed([1e-3] * 5)).startswith("neighbor        0.0002 bin")
+    assert " bin" in decks.lammps_neighbor(_bed([1e-3, 1.1e-3, 1.2e-3]))  # a narrow spread bins fine
+    text = decks.lammps_neighbor(_bed([10.5e-3] + [1.5e-3] * 3 + [0.3e-3] * 50))
+    assert " multi" in text
+    cuts = [float(c) for c in text.split("collection/interval 3 ")[1].split()]
+    # one collection per class, ascending, each just above that class's interaction diameter 2 r
+    assert cuts == sorted(cuts)
+    for cut, r in zip(cuts, (0.3e-3, 1.5e-3, 10.5e-3), strict=True):
+        assert 2 * r < cut < 2 * r * 1.01
+
+
+def test_stacked_beds_are_the_p1_and_p2_multiples_of_the_unit_bed():
+    import bench_engine as be
+
+    assert be.is_stacked("mono", 50_000) and be.is_stacked("trimodal", 30_000)
+    assert not be.is_stacked("mono", 10_000)     # the unit itself is poured
+    assert not be.is_stacked("mono", 100_000)    # the paper's case 1 bed is poured in its 100 mm cylinder
+    assert not be.is_stacked("mono", 25_000)     # not a multiple of the unit
+    # stacked beds keep the unit's cylinder
+    assert be.bed_geometry("mono", 50_000)[0] == be.bed_geometry("mono", 10_000)[0] == 0.018
+    assert be.bed_geometry("trimodal", 30_000)[0] == be.bed_geometry("trimodal", 10_000)[0]

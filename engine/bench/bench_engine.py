@@ -3,9 +3,11 @@
     .venv/bin/python engine/bench/bench_engine.py [--quick] [--steps N] [--cache DIR]
 
 Beds (Hertz-Mindlin with history, e = 0.5, mu = 0.5, E = 5e6 Pa (trimodal 2e7), 2500 kg/m^3, closed cylinder):
-  mono     2 mm grains; 1e4 grains in a 36 mm cylinder (the peers' P1), 1e5 in a 100 mm one (the paper's case 1)
+  mono     2 mm grains; 1e4 grains in a 36 mm cylinder (the peers' P1), 1e5 in a 100 mm one (the paper's case 1);
+           2e4-5e4 in the 36 mm cylinder are stacked copies of the settled 1e4 bed, settled again (P1 at 5e4)
   trimodal 35:5:1 diameters (21 / 3 / 0.6 mm) at 70:20:10 by mass (~98.5 % fines by count: 1e4 grains hold one
-           coarse grain, 1e5 hold 13); the cylinder is sized so the bed is about one cylinder diameter tall
+           coarse grain, 1e5 hold 13); the cylinder is sized so the bed is about one cylinder diameter tall;
+           multiples of 1e4 are stacked copies of the 1e4 bed in its cylinder (P2 at 3e4)
 --quick: only the 1e4 beds and fewer steps. Beds are poured once and cached (checkpoints) under build/bench-cache/;
 pouring is the slow part (the trimodal bed's step, ~0.9 us, is set by the 0.6 mm fines). A pour saves its checkpoint
 every --save-every-s of wall time, so an interrupted pour goes on with --resume.
@@ -42,6 +44,19 @@ INSERTION_PACKING_FRACTION = 0.3
 MONO_POUR_MAX_OVERLAP_RATIO = 0.2
 MONO_POUR_REBUILD_FRACTION = 0.27
 ENGINE_DEFAULT_REBUILD_FRACTION = 0.1
+# P1 at 5e4 grains (the peers' problem: 36 mm cylinder): poured from random insertion the column would be ~0.8 m
+# tall and its top would land at ~3 m/s, far past the overlap guard at E = 5e6 Pa. Such beds are built instead as
+# copies of the 1e4 bed stacked 0.5 mm apart and settled again (each copy drops by about a grain diameter):
+# mono 2e4-5e4 in the 36 mm cylinder, trimodal multiples of 1e4 in the 1e4 bed's cylinder (P2 at 3e4: three
+# 1e4 layers, each with its coarse grain at the bottom, as the stratified 1e4 pour left it).
+STACK_UNIT_GRAINS = 10_000
+STACKED_MONO_MAX_GRAINS = 50_000
+STACK_GAP_M = 0.5e-3
+
+
+def is_stacked(kind: str, n: int) -> bool:
+    return (n > STACK_UNIT_GRAINS and n % STACK_UNIT_GRAINS == 0
+            and (kind == "trimodal" or n <= STACKED_MONO_MAX_GRAINS))
 
 
 def rss_bytes() -> int:
@@ -53,6 +68,8 @@ def bed_geometry(kind: str, n: int) -> tuple[float, object]:
     """(cylinder radius, psd spec) for a bed of n grains."""
     from vtap_engine import psd
 
+    if is_stacked(kind, n):
+        return bed_geometry(kind, STACK_UNIT_GRAINS)
     if kind == "mono":
         spec = psd.Multimodal(diameters_m=[2e-3], mass_fractions=[1.0])
         radius = 0.018 if n <= 20000 else 0.050
@@ -104,6 +121,25 @@ def new_bed(kind: str, n: int, threads: int = 1):
     return w
 
 
+def stacked_bed(kind: str, n: int, unit_path: Path, threads: int = 1):
+    """n / STACK_UNIT_GRAINS copies of the unit bed stacked in the same cylinder, at rest (see STACK_*)."""
+    import numpy as np
+    import vtap_engine as ve
+
+    unit = ve.World.load(str(unit_path))
+    xyz, radii = np.array(unit.positions), np.array(unit.radii)
+    copy_height = float(np.max(xyz[:, 2] + radii) - np.min(xyz[:, 2] - radii)) + STACK_GAP_M
+    radius, _ = bed_geometry(kind, n)
+    w = ve.World(contact_model="hertz_mindlin", seed=7, threads=threads)
+    m = w.add_material(**dict(MATERIAL, youngs_modulus_pa=YOUNGS_MODULUS_PA[kind]))
+    w.add_cylinder(radius_m=radius, z_bottom_m=0.0, height_m=1.0, closed_bottom=True, material=m)
+    for k in range(n // STACK_UNIT_GRAINS):  # each copy keeps its numbering; copies go bottom to top
+        w.add_spheres(xyz + np.array([0.0, 0.0, k * copy_height]), radii, material=m)
+    w.max_overlap_ratio = unit.max_overlap_ratio
+    w.dt_s = unit.dt_s
+    return w
+
+
 def pour(kind: str, n: int, path: Path, budget_s: float, threads: int, save_every_s: float) -> None:
     """Pour (or, if a cached unsettled bed exists, keep settling it) for at most budget_s of wall time."""
     import vtap_engine as ve
@@ -112,6 +148,12 @@ def pour(kind: str, n: int, path: Path, budget_s: float, threads: int, save_ever
     if path.exists():
         w = ve.World.load(str(path))
         w.threads = threads
+    elif is_stacked(kind, n):
+        unit_path = path.with_name(f"{kind}_{STACK_UNIT_GRAINS}.vtap")
+        if not unit_path.exists():
+            print(f"  stacking needs the {kind} {STACK_UNIT_GRAINS} bed first ...", flush=True)
+            pour(kind, STACK_UNIT_GRAINS, unit_path, budget_s, threads, save_every_s)
+        w = stacked_bed(kind, n, unit_path, threads)
     else:
         w = new_bed(kind, n, threads)
     if kind == "mono":

@@ -8,6 +8,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
+
 from peers import damping_map
 from peers.problem import GRAVITY_MPS2, Bed
 
@@ -17,6 +19,27 @@ SKIN_DIAMETERS = 0.1
 
 def _skin_m(bed: Bed) -> float:
     return SKIN_DIAMETERS * 2.0 * float(bed.radii_m.min())
+
+
+# Binning by the largest grain makes a 35:5:1 mix cost LAMMPS ~4 us per particle-step (hundreds of fines per bin);
+# its `multi` neighbour style with one collection per size class (LAMMPS >= 2021, Shire et al.'s method) is what a
+# LAMMPS user would run for such a bed, so P2 gets it. LIGGGHTS-PUBLIC 3.8's `multi` finds no contacts for
+# granular pairs (performance-facts.md), so LIGGGHTS keeps `bin`.
+MULTI_MIN_SIZE_RATIO = 3.0
+MULTI_MAX_CLASSES = 8
+
+
+def lammps_neighbor(bed: Bed) -> str:
+    """The LAMMPS neighbor / neigh_modify lines: `bin`, or `multi` with radius-interval collections for a few
+    discrete size classes spanning more than MULTI_MIN_SIZE_RATIO."""
+    classes = np.unique(np.round(bed.radii_m, 12))
+    check = "delay 0 every 1 check yes"
+    if not (1 < len(classes) <= MULTI_MAX_CLASSES and classes[-1] / classes[0] > MULTI_MIN_SIZE_RATIO):
+        return f"neighbor        {_skin_m(bed):.9g} bin\nneigh_modify    {check}"
+    # a collection holds the grains whose interaction diameter (2 r) is below its cut; 0.1 % above each class
+    cuts = " ".join(f"{2.0 * r * 1.001:.9g}" for r in classes)
+    return (f"neighbor        {_skin_m(bed):.9g} multi\n"
+            f"neigh_modify    {check} collection/interval {len(classes)} {cuts}")
 
 
 def lammps(bed: Bed, data: Path, dump: Path, warmup_steps: int, steps: int) -> str:
@@ -35,8 +58,7 @@ boundary        f f m
 newton          off
 comm_modify     vel yes
 read_data       {data}
-neighbor        {_skin_m(bed):.9g} bin
-neigh_modify    delay 0 every 1 check yes
+{lammps_neighbor(bed)}
 pair_style      granular
 pair_coeff      * * {model}
 fix             gravity all gravity {GRAVITY_MPS2} vector 0 0 -1
