@@ -10,27 +10,30 @@
 #
 # Mass 30 g of glass spheres, poured, then 4 taps on the paper's 3 mm / 4 Hz machine (readings after 1, 2, 4).
 #
-# Material: glass-like spheres (2500 kg/m^3, restitution 0.5, friction 0.5) with Young's modulus softened to 5e6 Pa
-# for a usable time step (as scenarios/tiny.yaml). The engine stops a run whose overlap exceeds 10 % of the smaller
-# radius; vtap validate records the largest overlap of the settled bed (1.0-2.4 % in the scaled runs,
-# docs/validation.md).
+# Material: glass-like spheres (2500 kg/m^3, restitution 0.5, friction 0.5) with Young's modulus softened to 2e7 Pa,
+# and the engine's blow-up guard (time_step.max_overlap_ratio) at 35 % of the smaller radius instead of the default
+# 10 %. Until session 5 these files used E = 5e6 Pa (as scenarios/tiny.yaml) and the default guard: the engine then
+# stopped every tri-modal pour within 13-25 ms (BlowUpError: a 7 mm grain landing on a 1 mm one overlaps it by more
+# than 10 % of the smaller radius, measured by vtap validate, docs/validation.md); with these two settings the
+# tri-modal pours of scenarios/sweeps/blend_ternary.yaml ran to the end (two of eight gave up settling at 3 s,
+# docs/sweeps.md). What changes for you: the grains
+# are 4x stiffer (overlaps ~0.4-0.6x as deep: Hertz, E^-2/3 under a static load, E^-2/5 on impact), and the time
+# step is 4^-0.4 = 0.57x as long (1.48 -> 0.85 us here, critical_fraction 1.0), so a run takes ~1.7x the steps
+# and the wall time of before. The blend_* scenarios all use this material, so they stay comparable.
 #
-# Known limit, measured: with this softened material the engine stopped the pour of blend_58_28_14_narrow 13 ms in
-# (BlowUpError: a 7 mm grain on a 1 mm one overlaps it by more than 10 % of the smaller radius), as it stops
-# table3_1_case5; the tri-modal blends need a stiffer material and a much smaller time step than runs here in
-# minutes.
-#
-# What to expect: the tri-modal pours stop within milliseconds (see above), so vtap validate reports no figure for
-# them. The paper expects 70:20:10 above 58:28:14, broad above narrow fractions and every blend above the monomodal
-# reference blend_monomodal (the blends check compares them).
+# What to expect: not yet run at this size with the stiffer material (tens of minutes each on one core; the sweep's
+# 20 g points took 7-51 min). The paper expects 70:20:10 above 58:28:14, broad above narrow fractions and every
+# blend above the monomodal reference blend_monomodal (vtap validate's blends check compares them); the scaled sweep
+# (20 g in a 30 mm cylinder, 8 Hz) found 58:28:14 densest and broad vs narrow within +-1 % of the read density
+# (docs/sweeps.md), so the first two may well not hold at this 7:2.5:1 size ratio.
 name: blend_70_20_10_broad
 description: >-
   Blend (scaled): the paper's optimal tri-modal mass ratio 70:20:10, broad fractions (15 % relative spread); sizes 7 / 2.5 / 1 mm in a 36 mm cylinder, 4 taps at 3 mm / 4 Hz.
 seed: 52
 materials:
-  glass_soft:          # glass density and friction; E softened to 5e6 Pa (see the header)
+  glass_soft:          # glass density and friction; E softened to 2e7 Pa (see the header)
     density_kgpm3: 2500.0
-    youngs_modulus_pa: 5.0e+6
+    youngs_modulus_pa: 2.0e+7
     poisson_ratio: 0.3
     restitution: 0.5
     friction: 0.5
@@ -61,3 +64,4 @@ measurement:
   surface_exclusion_m: 7.0e-3
 time_step:
   critical_fraction: 1.0
+  max_overlap_ratio: 0.35   # a 7 mm grain pressing on a 1 mm one overlaps it by a large fraction of its radius

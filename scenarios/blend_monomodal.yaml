@@ -6,21 +6,28 @@
 #
 # The reference: one size (4 mm, a 1 % spread), same mass (30 g), cylinder and taps as the blend_* scenarios.
 #
-# Material: glass-like spheres (2500 kg/m^3, restitution 0.5, friction 0.5) with Young's modulus softened to 5e6 Pa
-# for a usable time step (as scenarios/tiny.yaml). The engine stops a run whose overlap exceeds 10 % of the smaller
-# radius; vtap validate records the largest overlap of the settled bed (1.0-2.4 % in the scaled runs,
-# docs/validation.md).
+# Material: glass-like spheres (2500 kg/m^3, restitution 0.5, friction 0.5) with Young's modulus softened to 2e7 Pa,
+# and the engine's blow-up guard (time_step.max_overlap_ratio) at 35 % of the smaller radius instead of the default
+# 10 %. Until session 5 these files used E = 5e6 Pa (as scenarios/tiny.yaml) and the default guard: the engine then
+# stopped every tri-modal pour within 13-25 ms (BlowUpError: a 7 mm grain landing on a 1 mm one overlaps it by more
+# than 10 % of the smaller radius, measured by vtap validate, docs/validation.md); with these two settings the
+# tri-modal pours of scenarios/sweeps/blend_ternary.yaml ran to the end (two of eight gave up settling at 3 s,
+# docs/sweeps.md). What changes for you: the grains
+# are 4x stiffer (overlaps ~0.4-0.6x as deep: Hertz, E^-2/3 under a static load, E^-2/5 on impact), and the time
+# step is 4^-0.4 = 0.57x as long (10.7 -> 6.1 us here, critical_fraction 1.0), so a run takes ~1.7x the steps
+# and the wall time of before. The blend_* scenarios all use this material, so they stay comparable.
 #
-# What to expect: a minute or two here; the lowest packing of the blend family, since one size cannot fill its own
-# voids (measured by make validate: bulk packing 0.557 poured, 0.584 after 4 taps).
+# What to expect: a few minutes here (a minute or two with the softer 5e6 Pa grains); the lowest packing of the
+# blend family, since one size cannot fill its own voids (measured by make validate with the softer grains: bulk
+# packing 0.557 poured, 0.584 after 4 taps; not yet measured with these).
 name: blend_monomodal
 description: >-
   Blend reference (scaled): 4 mm spheres only, 30 g in a 36 mm cylinder, 4 taps at 3 mm / 4 Hz.
 seed: 54
 materials:
-  glass_soft:          # glass density and friction; E softened to 5e6 Pa (see the header)
+  glass_soft:          # glass density and friction; E softened to 2e7 Pa (see the header)
     density_kgpm3: 2500.0
-    youngs_modulus_pa: 5.0e+6
+    youngs_modulus_pa: 2.0e+7
     poisson_ratio: 0.3
     restitution: 0.5
     friction: 0.5
@@ -52,3 +59,4 @@ measurement:
   surface_exclusion_m: 7.0e-3
 time_step:
   critical_fraction: 1.0
+  max_overlap_ratio: 0.35   # a 7 mm grain pressing on a 1 mm one overlaps it by a large fraction of its radius

@@ -12,8 +12,9 @@
 #   of fines around each coarse grain; the order of the fractions and the mass ratios are kept, not the size ratio;
 # - 20 g in a 30 mm cylinder (~1600-2300 grains; the bed is ~2.5 coarse diameters deep and D/d_coarse = 4.3, so
 #   walls and the free surface weigh heavily: compare blends with each other, not with the paper's percentages);
-# - E = 2e7 Pa (4x the base's 5e6: with 5e6 a 7 mm grain landing on a 1 mm one overlaps it by more than 10 % of its
-#   radius and the engine stops the pour, measured), and the blow-up guard at 35 % of the smaller radius;
+# - E = 2e7 Pa (4x the 5e6 the blend scenarios had until session 5: with 5e6 a 7 mm grain landing on a 1 mm one
+#   overlaps it by more than 10 % of its radius and the engine stops the pour, measured), and the blow-up guard at
+#   35 % of the smaller radius; the base has both now too (kept here so the sweep states its material);
 # - 4 taps of 3 mm at 8 Hz (lift 40 % of the cycle, ~49 ms at rest before each reading) instead of 4 Hz: half the
 #   simulated time, the same drop;
 # - one seed per setting: differences below the seed-to-seed scatter of drop_height.yaml's beds (~0.5 % of the

@@ -3,10 +3,10 @@ broad fractions denser than narrow ones, and every blend denser than one size al
 
 Runs the scaled blend scenarios (scenarios/blend_*.yaml: sizes 7 / 2.5 / 1 mm, since 35:5:1 is out of reach) and
 compares the bulk packing fraction after the last tap. Informational in quick mode, deciding in full mode (the same
-scenarios: they are scaled already). Measured limit: with the softened material of the scenarios the engine stops
-the tri-modal pours within milliseconds (a 7 mm grain landing on a 1 mm one overlaps it by more than the engine's
-guard, 10 % of the smaller radius), so their figures are missing and the comparisons fail until the blends get a
-stiffer material.
+scenarios: they are scaled already). The scenarios use E = 2e7 Pa and an overlap guard of 35 % of the smaller radius:
+with 5e6 Pa and the default 10 % guard the engine stopped the tri-modal pours within milliseconds (a 7 mm grain
+landing on a 1 mm one overlaps it by more than 10 % of the smaller radius), and a run the engine stops has no figure
+(its comparisons fail, the reason is in the table).
 """
 from __future__ import annotations
 
