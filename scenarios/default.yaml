@@ -2,9 +2,9 @@
 #
 # What it is: a tapped-density test of 400 glass-like spheres of 2 +/- 0.2 mm in an 18 mm graduated cylinder
 # (D/d = 9), on the paper's machine: the eccentric-plate tapper of Ferrez et al., 3 mm drop at 4 Hz. The grains are
-# poured from a loose column, settle, are read once (bulk volume), then tapped with readings after 2, 5 and 10 taps;
-# the pharmacopoeia rule adds 5 taps at a time while successive volumes still differ by more than 1 %, at most 15
-# taps in all.
+# poured from a loose column, settle, are read once (bulk volume), then tapped with readings after 2, 5 and 10 taps
+# (the machine stops 0.15 s before each, as a person reads the cylinder once it has stopped); the pharmacopoeia rule
+# adds 5 taps at a time while successive volumes still differ by more than 1 %, at most 15 taps in all.
 #
 # Why these numbers: pour + taps must finish in about two minutes on 2 cores. Young's modulus is softened to 5e7 Pa
 # (real glass: ~6e10 Pa); the engine's accepted time step for it is ~1.7 us (it resolves every impact with enough
@@ -60,6 +60,10 @@ tap:
   extension_taps: 5
   extension_tolerance_percent: 1.0
   max_taps: 15
+  # at rest 0.15 s before each reading, not the default 0.5 s, to keep the demo short: measured on smoke.yaml's
+  # 300-grain bed, the read height comes within 1e-3 grain diameters of its final level 0.11 s after the end of a
+  # 3 mm / 4 Hz cycle (the default covers the 14 mm drop of USP <616> method 1, which needs 0.26 s)
+  rest_before_reading_s: 0.15
 measurement:
   layer_thickness_m: 2.0e-3
   wall_exclusion_m: 4.0e-3

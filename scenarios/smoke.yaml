@@ -37,6 +37,9 @@ tap:
   extension_taps: 2
   extension_tolerance_percent: 5.0
   max_taps: 8
+  # at rest 0.15 s before each reading, not the default 0.5 s (a fast test): measured on this bed, the read height
+  # comes within 1e-3 grain diameters of its final level 0.11 s after the end of a 3 mm / 4 Hz cycle
+  rest_before_reading_s: 0.15
 outputs:
   particle_publish_period_s: 0.05
   metrics_period_s: 0.1

@@ -42,6 +42,9 @@ tap:
   extension_taps: 2
   extension_tolerance_percent: 5.0
   max_taps: 6
+  # at rest 0.1 s before each reading (the default 0.5 s would triple this scenario's tap time): measured, this bed's
+  # read height comes within 1e-3 grain diameters of its final level 61 ms after the end of the cycle
+  rest_before_reading_s: 0.1
 outputs:
   particle_publish_period_s: 0.05
   metrics_period_s: 0.1

@@ -5,7 +5,9 @@ and vtap_bringup.headless_run.run_headless on the same scenario must agree: the 
 density after every tap, the same bulk packing, the same tester's report. The physics is deterministic and the
 plate protocol makes it independent of message timing, so the agreement is to rounding (1e-12 relative, the
 densities go through float64 messages unchanged); a mismatch means the runner does not take the node set's steps.
-A pour-only variant (tap.schedule: []) gives the same bulk reading through `vtap run` and headless.
+A pour-only variant (tap.schedule: []) gives the same bulk reading through `vtap run` and headless. tiny.yaml rests
+0.1 s before each of its program's readings (tap.rest_before_reading_s), so the agreement also shows that the
+tapper node plans the same rests as the headless runner; the last test shows what the rest does to a reading.
 """
 import json
 import pathlib
@@ -16,7 +18,8 @@ import pytest
 import yaml
 
 import vtap_scenario
-from vtap_bringup.headless_run import run_headless
+from vtap_bringup.headless_run import clock_time_s, run_headless
+from vtap_scenario.variants import with_changes
 
 REPO = pathlib.Path(__file__).resolve().parent.parent
 VTAP = pathlib.Path(sys.prefix) / "bin" / "vtap"
@@ -57,3 +60,32 @@ def test_a_pour_only_scenario_runs_headless_and_through_vtap_run(tmp_path):
     assert headless.readings == [] and headless.report is None
     assert headless.bulk.bulk_packing_fraction == pytest.approx(ros["pour"]["bulk_packing_fraction"], rel=REL)
     assert headless.bulk.apparent_density_kgpm3 == pytest.approx(ros["pour"]["bulk_density_kgpm3"], rel=REL)
+
+
+def test_the_program_reads_the_bed_at_the_end_of_the_rest_when_it_is_still():
+    tiny = vtap_scenario.load_file(REPO / "scenarios" / "tiny.yaml")
+    rest_s = tiny.tap.rest_before_reading_s
+    assert rest_s == 0.1
+    rested = run_headless(tiny)
+    hurried = run_headless(with_changes(tiny, "tiny", {"tap.rest_before_reading_s": 0.0}))
+    program = [tap for tap, _ in rested.program_readings]
+    assert program[:2] == [2, 4] and rested.taps == list(range(program[-1] + 1))  # the taps and their indices stay
+    assert hurried.taps[:5] == rested.taps[:5]
+    # reading times: tap i ends at t0 + i / f plus the rests taken up to and including its own reading
+    f = tiny.tap.frequency_hz
+    t0 = clock_time_s(rested.bulk.time_s)
+    for r in rested.readings:
+        rests = sum(1 for tap in program if tap <= r.tap_index)
+        assert r.t_s == pytest.approx(t0 + r.tap_index / f + rests * rest_s, abs=1e-9), r.tap_index
+        assert 0.0 <= r.state.time_s - r.t_s < 1e-5  # the first step at or after it (dt = 2.2 us here)
+    # before the first rest both runs are the same run, bit for bit
+    for a, b in zip(rested.readings[:2], hurried.readings[:2], strict=True):
+        assert (a.t_s, a.state.bed_height_m, a.state.kinetic_energy_j) == (b.t_s, b.state.bed_height_m,
+                                                                           b.state.kinetic_energy_j)
+    # the first program reading (tap 2) after the rest: the bed has stopped moving. Measured: kinetic energy
+    # 3.2e-10 J after the 0.1 s rest against 5.6e-7 J at the end of the cycle (1700x less); asserted: 100x less, and
+    # below the pour's own "settled" threshold per grain (fill.settle, 1e-9 J here; measured 2.7e-12 J) -- margins
+    # of 17x and 370x, so an engine change that keeps the physics keeps the test green.
+    still, moving = rested.readings[2].state, hurried.readings[2].state
+    assert still.kinetic_energy_j < 0.01 * moving.kinetic_energy_j
+    assert still.kinetic_energy_j / still.particle_count < tiny.fill.settle.kinetic_energy_per_grain_j

@@ -9,8 +9,9 @@ ones `vtap run` reports for the scenario (tests/test_headless_run.py compares th
 - pour: vtap_sim.experiment.Experiment (the simulation node's pour, settle test and measurements);
 - tap program: vtap_tapper.tap_program.TapProgram from the scenario's `tap` section (schedule, extension rule,
   cap), each step cut into chunks of whole taps (plate_plan.taps_per_chunk of the tapper's command_horizon_s)
-  planned by plate_plan.plan_chunk from the program start t0, which is the simulation's idle time rounded to the
-  nanosecond as the tapper reads it from /clock;
+  planned by plate_plan.plan_step from the program start t0, which is the simulation's idle time rounded to the
+  nanosecond as the tapper reads it from /clock, with the scenario's tap.rest_before_reading_s before each of the
+  program's readings (as `vtap run` asks the tapper for);
 - readings: the Experiment's Reading events at the commanded times; the program's volume = mass / apparent
   density (vtap_tapper.tap_report.volume_m3), the numbers of the TapReport from tap_report.report_numbers.
 
@@ -28,7 +29,7 @@ from vtap_scenario import Scenario
 from vtap_sim.experiment import POURING, BedState, Experiment, PourFinished, ProgramFinished, Reading
 from vtap_sim.plate_commands import PlateChunk
 from vtap_tapper import tap_report
-from vtap_tapper.plate_plan import plan_chunk, split_step, taps_per_chunk
+from vtap_tapper.plate_plan import plan_step, taps_per_chunk
 from vtap_tapper.tap_program import Done, RunTaps, TapProgram
 
 COMMAND_HORIZON_S = 0.5      # the tapper node's default (msgs_config/params/vtap_tapper.yaml): sets the chunk size
@@ -135,8 +136,8 @@ def run_taps(exp: Experiment, program: Optional[TapProgram] = None, progress: Op
     while isinstance(step, RunTaps):
         planned = step.reading_at
         chunks = []
-        for first, n in split_step(step.reading_at - step.taps + 1, step.taps, per_chunk):
-            c = plan_chunk(profile, t0, first, n)
+        for c in plan_step(profile, t0, step.reading_at - step.taps + 1, step.taps, per_chunk,
+                           s.tap.rest_before_reading_s, rests_before=len(program.readings)):
             chunks.append(PlateChunk(PROGRAM_ID, index, c.t_s, c.z_m, c.vz_mps, c.horizon_s, c.reading_tap_index,
                                      c.reading_t_s))
             index += 1

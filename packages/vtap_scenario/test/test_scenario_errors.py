@@ -135,6 +135,12 @@ def test_largest_grain_wider_than_the_cylinder(minimal):
     ({"schedule": {}}, "tap.schedule"),
     ({"schedule": [10, 500, 1250], "max_taps": 1000}, "tap.max_taps"),
     ({"extension_tolerance_percent": 0}, "tap.extension_tolerance_percent"),
+    ({"rest_before_reading_s": -0.1}, "tap.rest_before_reading_s"),
+    ({"rest_before_reading_s": float("nan")}, "tap.rest_before_reading_s"),
+    ({"rest_before_reading_s": float("inf")}, "tap.rest_before_reading_s"),
+    ({"rest_before_reading_s": 61.0}, "tap.rest_before_reading_s"),
+    ({"rest_before_reading_s": None}, "tap.rest_before_reading_s"),
+    ({"rest_before_reading_s": "0.2 s"}, "tap.rest_before_reading_s"),
 ])
 def test_bad_tap_programs(minimal, change, field):
     minimal["tap"] = change
@@ -245,3 +251,15 @@ def test_an_empty_schedule_is_a_pour_only_experiment(minimal):
     assert again == s and again.pour_only
     minimal["tap"] = {"schedule": [10]}
     assert not vtap_scenario.from_mapping(minimal).pour_only
+
+
+def test_the_rest_before_a_reading_has_a_default_and_takes_zero(minimal):
+    from vtap_scenario.sections import DEFAULT_REST_BEFORE_READING_S
+
+    s = from_mapping(minimal)
+    assert s.tap.rest_before_reading_s == DEFAULT_REST_BEFORE_READING_S > 0
+    assert "rest_before_reading_s: " in s.to_yaml()  # the normal form states it
+    minimal["tap"] = {"rest_before_reading_s": 0}
+    assert from_mapping(minimal).tap.rest_before_reading_s == 0.0
+    minimal["tap"] = {"rest_before_reading_s": -1.0}
+    assert str(error_for(minimal)) == "tap.rest_before_reading_s = -1.0: allowed a number in [0, 60] s"

@@ -12,7 +12,7 @@ from typing import Any, List
 
 from vtap_scenario import hourglass, psd_schema
 from vtap_scenario.scenario import Scenario
-from vtap_scenario.sections import Material
+from vtap_scenario.sections import DEFAULT_REST_BEFORE_READING_S, Material
 from vtap_scenario.tap_profile import MIN_DWELL_S, PRESETS
 
 HEADER = """# Scenario schema
@@ -125,8 +125,28 @@ def generate_markdown() -> str:
         lines.append(f"| `{p.name}` | {p.amplitude_m:g} | {p.frequency_hz:.6g} | {p.taps_per_min:g} | {p.lift_shape} "
                      f"| {p.lift_fraction:g} | {p.impact_duration_s:g} | {p.description} |")
     lines.append("")
+    lines += _rest_part()
     lines += _hourglass_part()
     return "\n".join(lines)
+
+
+def _rest_part() -> List[str]:
+    return ["## The rest before a reading", "",
+            "A tapped-density tester is read after it has stopped, so before each volume reading of the program (the "
+            "schedule's and the extension rule's) the plate stays at rest for `tap.rest_before_reading_s` after the "
+            "last tap's cycle, and the bed is read at the end of that rest; every later tap starts that much later. "
+            "The reading after every tap (the feedback of `RunTaps`, the tap curve) is not delayed. The tap counts "
+            "and the reading tap indices do not change. `0` reads at the end of the cycle, as vtap did before.", "",
+            f"Why the default is {DEFAULT_REST_BEFORE_READING_S:g} s (measured in session 5 on 300 soft 2 mm glass "
+            "spheres, restitution 0.5, in a 16 mm cylinder, after 3 taps): at the end of a cycle the read bed height "
+            "was still 0.13-0.15 grain diameters above its final level after the 3 mm drops (USP <616> method 2, "
+            "the paper's machine) and 1.7 diameters above it after the 14 mm drop of method 1 (the grains thrown up "
+            "had not landed); it came within 1e-3 diameters of the final level 0.11 s after the end of the cycle "
+            "for 3 mm and 0.26 s after it for 14 mm (kinetic energy below 1e-10 J per grain after 0.19 s). The "
+            "default is about twice the worst case, and it costs little in a real program (3-5 readings against "
+            "1250 or more taps). Bouncier grains need longer: a grain thrown up at the impact speed v lands for good "
+            "after about 2 v / (g (1 - e)), 0.21 s for the 14 mm drop at e = 0.5 and 0.53 s at e = 0.8. The shallow "
+            "test scenarios (tiny, smoke, default) set shorter rests measured for their beds.", ""]
 
 
 def _hourglass_part() -> List[str]:

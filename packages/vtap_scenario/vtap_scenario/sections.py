@@ -16,6 +16,14 @@ from vtap_scenario.tap_profile import (AMPLITUDE, FREQUENCY, IMPACT_DURATION, LI
 NAME = Text(pattern=r"[A-Za-z][A-Za-z0-9_.-]*", max_length=64)
 DEFAULT_INSERTION_PACKING_FRACTION = 0.25  # random insertion jams near 0.38 and slows well before (vtap_engine)
 MAX_INSERTION_PACKING_FRACTION = 0.5       # the engine's insertion refuses more
+# The machine stops and the plate rests this long before each scheduled volume reading, as a person reads the cylinder
+# after the tester has stopped. Measured (session 5, 300 soft 2 mm glass spheres, e = 0.5, in a 16 mm cylinder): the
+# read bed height came within 1e-3 grain diameters of its final level 0.26 s after the end of the cycle for the
+# USP <616> 14 mm drop (1.7 diameters too high at the end of the cycle; kinetic energy below 1e-10 J per grain after
+# 0.19 s) and 0.11 s after it for the 3 mm drops. 0.5 s is about twice the worst of these; it costs little in a
+# real program (3-5 readings against 1250+ taps). Shallow test scenarios set their own, measured, shorter rests.
+DEFAULT_REST_BEFORE_READING_S = 0.5
+REST_BEFORE_READING = Number("s", ge=0.0, le=60.0)  # a minute: far beyond any bed's settling, still affordable
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -132,6 +140,11 @@ class Tap:
                                               "100 |V_prev - V| / V_prev at or below which the volume is final",
                                               default=2.0)
     max_taps: int = spec(Number(ge=1, le=10**7, integer=True), "never more taps than this in all", default=10000)
+    rest_before_reading_s: float = spec(
+        REST_BEFORE_READING, "the plate stays at rest this long after the last tap before each scheduled reading (the "
+        "schedule's and the extension's; not the reading after every tap), so the bed is read still, as a person "
+        "reads the cylinder after the machine has stopped; later taps start that much later (0 = no rest)",
+        default=DEFAULT_REST_BEFORE_READING_S)
 
     @property
     def pour_only(self) -> bool:

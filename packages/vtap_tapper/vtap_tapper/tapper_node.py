@@ -4,8 +4,10 @@ A goal is validated (vtap_tapper.goal: the field is named in the message), then 
 machine: each program step (n taps, then the reading that decides what follows) is sent as chunks of whole taps
 (vtap_tapper.plate_plan) ahead of sim time, up to command_horizon_s ahead of the last reading; the simulation
 measures the bed at the end of every tap (PackingMetrics stamped at the commanded time), which gives the feedback
-after every tap and the program's volume readings. Sim time comes from /clock (use_sim_time); a program starts
-at the simulation's frozen idle time, so the same bed and goal give the same tap curve whatever the load.
+after every tap, and at the end of the step's rest (the goal's rest_before_reading_s, the plate held still after
+the step's last tap), which gives the program's volume readings. Sim time comes from /clock (use_sim_time); a
+program starts at the simulation's frozen idle time, so the same bed and goal give the same tap curve whatever the
+load.
 
 Goals that are invalid, or that arrive while a program runs, are accepted and at once aborted with a result whose
 message says why (the action protocol's rejection carries no reason). Cancelling stops sending motion: the taps
@@ -34,7 +36,7 @@ from vtap_interfaces.msg import PackingMetrics, PlateTrajectory, TapReport
 from vtap_scenario import FieldError
 from vtap_tapper import tap_report
 from vtap_tapper.goal import ValidGoal, validate_goal
-from vtap_tapper.plate_plan import PlannedChunk, plan_chunk, split_step, taps_per_chunk
+from vtap_tapper.plate_plan import PlannedChunk, plan_step, taps_per_chunk
 from vtap_tapper.tap_profiles import PROFILE_NAMES
 from vtap_tapper.tap_program import Done, RunTaps as ProgramStep
 
@@ -163,7 +165,8 @@ class TapperNode(Node):
                                   g.extension_taps, g.extension_tolerance_percent, g.max_taps,
                                   default_profile=self.get_parameter("default_profile").value,
                                   gravity_mps2=self.get_parameter("gravity_mps2").value, lift_shape=g.lift_shape,
-                                  lift_fraction=g.lift_fraction, impact_duration_s=g.impact_duration_s)
+                                  lift_fraction=g.lift_fraction, impact_duration_s=g.impact_duration_s,
+                                  rest_before_reading_s=g.rest_before_reading_s)
         except (FieldError, ValueError) as exc:
             return self._abort(goal_handle, result, f"rejected: {exc}")
         if not self._busy.acquire(blocking=False):
@@ -196,22 +199,25 @@ class TapperNode(Node):
         with self._cond:
             self._run = run
         per_chunk = taps_per_chunk(profile, self.get_parameter("command_horizon_s").value)
+        rest_s = valid.rest_before_reading_s
         self.get_logger().info(f"program {run.program_id}: {profile.name}, schedule {program.schedule}, from "
-                               f"t = {t0:.6f} s, {per_chunk} taps per chunk")
+                               f"t = {t0:.6f} s, {per_chunk} taps per chunk, {rest_s:g} s at rest before each "
+                               "reading")
         curve: List[PackingMetrics] = []
         cancelled = False
         collected = -1  # the last tap whose reading is in (tap 0 = the untapped bed, read at t0)
         step = program.next_step()
         while isinstance(step, ProgramStep):
-            chunks = split_step(step.reading_at - step.taps + 1, step.taps, per_chunk)
+            # every reading the program took came after a rest: later taps start that much later
+            chunks = plan_step(profile, t0, step.reading_at - step.taps + 1, step.taps, per_chunk, rest_s,
+                               rests_before=len(program.readings))
             sent = 0
             while collected < step.reading_at:
                 # keep the commanded motion command_horizon_s ahead of the last reading (and never cross a step)
                 horizon = self.get_parameter("command_horizon_s").value
                 last_t = run.expected[collected] if collected >= 0 else t0
                 while sent < len(chunks) and (sent == 0 or run.expected[run.last_commanded_tap] - last_t < horizon):
-                    first, n = chunks[sent]
-                    self._send(run, plan_chunk(profile, t0, first, n))
+                    self._send(run, chunks[sent])
                     sent += 1
                 msg = self._wait_reading(run, collected + 1)
                 collected += 1

@@ -43,7 +43,8 @@ def _goal_from_scenario(scenario) -> Any:
                         frequency_hz=float(t.frequency_hz), lift_shape=t.lift_shape or "",
                         lift_fraction=float(t.lift_fraction or 0.0),
                         impact_duration_s=float(t.impact_duration_s or 0.0), extension_taps=int(t.extension_taps),
-                        extension_tolerance_percent=float(t.extension_tolerance_percent), max_taps=int(t.max_taps))
+                        extension_tolerance_percent=float(t.extension_tolerance_percent), max_taps=int(t.max_taps),
+                        rest_before_reading_s=float(t.rest_before_reading_s))
 
 
 def report_dict(scenario, load_response, pour_result, taps_result, wall_s: float) -> Dict[str, Any]:
