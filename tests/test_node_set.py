@@ -81,6 +81,8 @@ def test_pour_publishes_clock_particles_pose_and_metrics(lab):
     (tiny_goal(lift_shape="square"), "lift_shape"),
     (tiny_goal(lift_fraction=1.5), "lift_fraction"),
     (tiny_goal(impact_duration_s=math.nan), "impact_duration_s"),
+    (tiny_goal(rest_before_reading_s=-0.1), "rest_before_reading_s"),
+    (tiny_goal(rest_before_reading_s=math.inf), "rest_before_reading_s"),
 ])
 def test_bad_goals_are_refused_with_the_field(lab, goal, field):
     status, result = lab.run_taps(goal, timeout_s=30)
@@ -95,6 +97,10 @@ def test_after_bad_goals_a_good_goal_runs_with_feedback_after_every_tap(lab):
     assert status == SUCCEEDED and result.success, result.message
     assert list(result.tap_index) == [0, 1, 2]
     assert [fb.tap_index for fb in feedback] == [0, 1, 2]
+    # tap 1 is read at the end of its cycle; tap 2, the program's reading, after the goal's default rest (0.5 s)
+    period_s = 1.0 / 10.0
+    assert feedback[1].sim_time_s - feedback[0].sim_time_s == pytest.approx(period_s, abs=1e-6)
+    assert feedback[2].sim_time_s - feedback[1].sim_time_s == pytest.approx(period_s + 0.5, abs=1e-6)
     r = result.report
     assert r.total_taps == 2 and list(r.reading_taps) == [2] and r.method == "custom"
     assert r.hausner_ratio == pytest.approx(r.initial_volume_m3 / r.final_volume_m3)
