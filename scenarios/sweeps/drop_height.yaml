@@ -9,7 +9,9 @@
 # cylinder (D/d = 8, a bed ~5 grains deep: the wall and the free surface are a large part of it), 10 taps at 3 Hz
 # with the lift in the first 30 % of the cycle, so that even after the 14 mm drop (53 ms of free fall) the bed rests
 # ~180 ms before it is read and lifted again. (Measured: at 4 Hz with the default 75 % lift the 14 mm drop leaves
-# 8 ms of rest, and the reading catches the bed still bouncing: Hausner ratios below 1, docs/sweeps.md.)
+# 8 ms of rest, and the reading catches the bed still bouncing: Hausner ratios below 1, docs/sweeps.md.) Since
+# session 5 the program's readings (2, 5, 10 taps) also come after the base's tap.rest_before_reading_s (0.1 s);
+# the figures in docs/sweeps.md were measured before that.
 # 12 points. Measured: 38m53s with one worker while two other sweeps and the test suite shared the 2 cores, 21 min
 # of CPU (so about 11 minutes on 2 idle cores). Result and plot: docs/sweeps.md.
 # --full: 3000 grains in a 28 mm cylinder (D/d = 14), 100 taps, 5 drops x 5 seeds (hours).

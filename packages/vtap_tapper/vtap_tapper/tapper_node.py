@@ -80,7 +80,8 @@ class TapperNode(Node):
             "how far ahead of the last reading plate motion is commanded (sim time); also sets the chunk size",
             0.05, 10.0))
         self.declare_parameter("reading_timeout_s", 120.0, _float_param(
-            "wall time to wait for the next reading before the program is aborted", 1.0, 3600.0))
+            "wall time to wait for the next reading before the program is aborted, per tap period of sim time "
+            "between the two readings (a reading after a rest may take longer)", 1.0, 3600.0))
         self.declare_parameter("clock_stable_s", 0.3, _float_param(
             "the sim clock must stand still this long (wall time) before a program starts from it", 0.05, 10.0))
         self.declare_parameter("gravity_mps2", 9.81, _float_param("free-fall acceleration of the drop", 0.1, 100.0))
@@ -112,7 +113,11 @@ class TapperNode(Node):
                 self._cond.notify_all()
 
     def _wait_reading(self, run: _Run, tap: int) -> PackingMetrics:
-        timeout = self.get_parameter("reading_timeout_s").value
+        # the simulation needs longer for a reading after a rest: allow the timeout per tap period of sim time
+        with self._cond:
+            gap_s = run.expected.get(tap, run.t0_s) - run.expected.get(tap - 1, run.t0_s)
+        periods = max(1.0, gap_s / run.goal.profile.period_s)
+        timeout = self.get_parameter("reading_timeout_s").value * periods
         with self._cond:
             if not self._cond.wait_for(lambda: tap in run.readings, timeout=timeout):
                 raise ProgramError(f"no reading for tap {tap} from the simulation within {timeout:g} s (is a "
