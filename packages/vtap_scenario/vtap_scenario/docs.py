@@ -146,7 +146,9 @@ def _rest_part() -> List[str]:
             "default is about twice the worst case, and it costs little in a real program (3-5 readings against "
             "1250 or more taps). Bouncier grains need longer: a grain thrown up at the impact speed v lands for good "
             "after about 2 v / (g (1 - e)), 0.21 s for the 14 mm drop at e = 0.5 and 0.53 s at e = 0.8. The shallow "
-            "test scenarios (tiny, smoke, default) set shorter rests measured for their beds.", ""]
+            "test scenarios (tiny, smoke, default) set shorter rests measured for their beds. Measured with "
+            "`scripts/measure_rest_before_reading.py` (numbers per case, CSVs and the plot "
+            "[tapping/rest_before_reading.png](tapping/rest_before_reading.png)).", ""]
 
 
 def _hourglass_part() -> List[str]:
