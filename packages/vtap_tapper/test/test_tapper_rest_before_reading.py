@@ -26,8 +26,8 @@ def whole_program(profile, t0, schedule, rest_s, per_chunk, extension_taps=0, ma
     step = program.next_step()
     volume = 1.0
     while isinstance(step, RunTaps):
-        steps.append(plan_step(profile, t0, step.reading_at - step.taps + 1, step.taps, per_chunk, rest_s,
-                               rests_before=len(program.readings)))
+        steps.append(list(plan_step(profile, t0, step.reading_at - step.taps + 1, step.taps, per_chunk, rest_s,
+                                    rests_before=len(program.readings))))
         volume *= 0.5  # always still changing: the extension runs to the cap
         step = program.record_reading(step.reading_at, volume)
     return steps
@@ -93,7 +93,7 @@ def test_extension_readings_rest_too_and_the_tap_indices_stay():
 
 
 def test_a_long_step_rests_once_at_its_end():
-    chunks = plan_step(P, T0, 11, 490, per_chunk=2, rest_s=REST, rests_before=1)
+    chunks = list(plan_step(P, T0, 11, 490, per_chunk=2, rest_s=REST, rests_before=1))
     gaps = [c.t_s[-1] - c.t_s[-2] for c in chunks]
     assert gaps[-1] == pytest.approx(REST, abs=1e-12)
     assert max(gaps[:-1]) < P.period_s

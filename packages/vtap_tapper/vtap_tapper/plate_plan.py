@@ -19,7 +19,7 @@ rest is the same float as the start of the next step's first tap. rest_s = 0 giv
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import List, Tuple
+from typing import Iterator, List, Tuple
 
 import numpy as np
 
@@ -95,10 +95,10 @@ def plan_chunk(profile: TapProfile, t0_s: float, first_tap: int, n_taps: int, re
 
 
 def plan_step(profile: TapProfile, t0_s: float, first_tap: int, n_taps: int, per_chunk: int, rest_s: float = 0.0,
-              rests_before: int = 0) -> List[PlannedChunk]:
-    """The chunks of one program step (n_taps taps from first_tap, then its reading after the rest): the tapper node
-    and the headless runner both plan a step with this. rests_before = the readings the program has taken so far
-    (TapProgram.readings): each of them came after a rest."""
+              rests_before: int = 0) -> Iterator[PlannedChunk]:
+    """The chunks of one program step (n_taps taps from first_tap, then its reading after the rest), planned as they
+    are taken (a step may be 10^6 taps): the tapper node and the headless runner both plan a step with this.
+    rests_before = the readings the program has taken so far (TapProgram.readings): each came after a rest."""
     chunks = split_step(first_tap, n_taps, per_chunk)
-    return [plan_chunk(profile, t0_s, first, n, rest_s, rests_before, rest_after=(i == len(chunks) - 1))
-            for i, (first, n) in enumerate(chunks)]
+    for i, (first, n) in enumerate(chunks):
+        yield plan_chunk(profile, t0_s, first, n, rest_s, rests_before, rest_after=(i == len(chunks) - 1))

@@ -216,14 +216,16 @@ class TapperNode(Node):
             # every reading the program took came after a rest: later taps start that much later
             chunks = plan_step(profile, t0, step.reading_at - step.taps + 1, step.taps, per_chunk, rest_s,
                                rests_before=len(program.readings))
+            upcoming = next(chunks, None)
             sent = 0
             while collected < step.reading_at:
                 # keep the commanded motion command_horizon_s ahead of the last reading (and never cross a step)
                 horizon = self.get_parameter("command_horizon_s").value
                 last_t = run.expected[collected] if collected >= 0 else t0
-                while sent < len(chunks) and (sent == 0 or run.expected[run.last_commanded_tap] - last_t < horizon):
-                    self._send(run, chunks[sent])
+                while upcoming is not None and (sent == 0 or run.expected[run.last_commanded_tap] - last_t < horizon):
+                    self._send(run, upcoming)
                     sent += 1
+                    upcoming = next(chunks, None)
                 msg = self._wait_reading(run, collected + 1)
                 collected += 1
                 curve.append(msg)
