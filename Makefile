@@ -27,7 +27,7 @@ ENGINE_SOURCES    := $(shell find engine/CMakeLists.txt engine/pyproject.toml en
 PACKAGE_DIRS      := $(sort $(dir $(wildcard packages/*/setup.py)))
 PACKAGE_SOURCES   := $(shell find packages -type f -not -name '*.pyc' -not -path '*.egg-info*' -not -path '*/build/*')
 
-.PHONY: help setup demo test test-all validate validate-full env bench bench-peers clean distclean
+.PHONY: help setup demo test test-all validate validate-full env bench bench-peers bench-ros clean distclean
 
 help:
 	@echo "make demo    run the default experiment (sets everything up first)"
@@ -36,6 +36,7 @@ help:
 	@echo "make env     a shell with the venv active (python -c 'import rclpy, vtap_interfaces.msg' works)"
 	@echo "make bench   engine micro-benchmarks (prints figures)"
 	@echo "make bench-peers  vtap vs LAMMPS and LIGGGHTS on the same beds, side by side"
+	@echo "make bench-ros  the simulation node's step rate vs the bare engine's, side by side (ROS overhead)"
 	@echo "make test-all  tests including the slow ones"
 	@echo "make validate  the quick validation suite (scaled scenarios, minutes); writes docs/validation.md"
 	@echo "make validate-full  the full-size validation (hours); writes runs/validate-full/validation.md"
@@ -109,6 +110,10 @@ bench: setup
 # vtap against LAMMPS and LIGGGHTS on the same beds (installs the peers from Debian when missing).
 bench-peers: setup
 	$(PY) engine/bench/bench_peers.py
+
+# The simulation node (real process, DDS, a subscriber) against the bare engine on the same tap phase (issue 7).
+bench-ros: setup
+	nice -n 10 $(PY) -m vtap_bringup.bench_ros_overhead $(BENCH_ROS_ARGS)
 
 env: setup
 	@echo "Entering a shell with the vtap venv active (exit to leave)."

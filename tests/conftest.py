@@ -23,27 +23,7 @@ def _import_rosidl_quietly() -> None:
 
 _import_rosidl_quietly()
 
-
-def _domain_is_quiet(domain_id: int, listen_s: float = 0.8) -> bool:
-    """No other ROS node is visible on this domain (localhost discovery) for listen_s: nobody else's tests run
-    there. (Other agents on this machine run the same suites; a random domain alone collides now and then.)"""
-    import time
-
-    import rclpy
-
-    context = rclpy.Context()
-    rclpy.init(context=context, domain_id=domain_id)
-    try:
-        node = rclpy.create_node("vtap_test_domain_probe", context=context)
-        deadline = time.monotonic() + listen_s
-        while time.monotonic() < deadline:
-            if len(node.get_node_names()) > 1:
-                return False
-            time.sleep(0.05)
-        node.destroy_node()
-        return True
-    finally:
-        rclpy.shutdown(context=context)
+from vtap_bringup.ros_environment import domain_is_quiet as _domain_is_quiet  # noqa: E402 (after the quiet import)
 
 
 def _isolate_ros() -> None:

@@ -18,7 +18,7 @@ from rclpy.executors import MultiThreadedExecutor
 from rclpy.node import Node
 from std_srvs.srv import Trigger
 from vtap_interfaces.action import Pour, RunTaps
-from vtap_interfaces.srv import LoadScenario, StartRecording
+from vtap_interfaces.srv import Checkpoint, LoadScenario, StartRecording
 
 NAMESPACE = "/vtap"
 DISCOVERY_SETTLE_S = 1.0
@@ -41,6 +41,7 @@ class ExperimentClient:
         ns = namespace.rstrip("/")
         self._load = self.node.create_client(LoadScenario, f"{ns}/load_scenario")
         self._reset = self.node.create_client(Trigger, f"{ns}/reset")
+        self._load_checkpoint = self.node.create_client(Checkpoint, f"{ns}/load_checkpoint")
         self._pour = ActionClient(self.node, Pour, f"{ns}/pour")
         self._taps = ActionClient(self.node, RunTaps, f"{ns}/run_taps")
         self._rec_start = self.node.create_client(StartRecording, f"{ns}/recorder/start")
@@ -63,13 +64,14 @@ class ExperimentClient:
             time.sleep(0.02)
         return future.result()
 
-    def wait_for_nodes(self, timeout_s: float = 30.0, tapper_only: bool = False) -> None:
-        """Wait until the servers are discovered (the tapper's alone with tapper_only)."""
+    def wait_for_nodes(self, timeout_s: float = 30.0, tapper_only: bool = False, sim_only: bool = False) -> None:
+        """Wait until the servers are discovered (the tapper's alone with tapper_only, the simulation's with
+        sim_only)."""
         deadline = time.monotonic() + timeout_s
         servers = [("load_scenario", lambda: self._load.wait_for_service(timeout_sec=0.1)),
                    ("pour", lambda: self._pour.wait_for_server(timeout_sec=0.1)),
                    ("run_taps", lambda: self._taps.wait_for_server(timeout_sec=0.1))]
-        for name, ready in servers[2:] if tapper_only else servers:
+        for name, ready in servers[2:] if tapper_only else servers[:2] if sim_only else servers:
             while not ready():
                 self._check()
                 if time.monotonic() > deadline:
@@ -104,6 +106,11 @@ class ExperimentClient:
 
     def reset(self, timeout_s: float = 60.0) -> Trigger.Response:
         return self._wait(self._reset.call_async(Trigger.Request()), "reset", timeout_s)
+
+    def load_checkpoint(self, path: str, timeout_s: float = 60.0) -> Checkpoint.Response:
+        """Restore a World.save checkpoint into the loaded scenario (a poured bed, ready to tap)."""
+        return self._wait(self._load_checkpoint.call_async(Checkpoint.Request(path=str(path))), "load_checkpoint",
+                          timeout_s)
 
     def pour(self, goal: Optional[Pour.Goal] = None, on_feedback=None, timeout_s: Optional[float] = None,
              cancel: Optional[threading.Event] = None):

@@ -75,20 +75,26 @@ class NodeSet:
     """The node set as child processes (`vtap node <name>`), stopped (SIGINT, then SIGKILL) on exit."""
 
     def __init__(self, names: Sequence[str] = ("sim", "tapper"), scenario: Optional[str] = None,
-                 log_dir: Optional[pathlib.Path] = None) -> None:
+                 log_dir: Optional[pathlib.Path] = None,
+                 parameters: Optional[Dict[str, Dict[str, object]]] = None) -> None:
         self.names = list(names)
         self.scenario = scenario
         self.log_dir = log_dir
+        self.parameters = parameters or {}  # node name -> {parameter: value}, given as -p name:=value
         self.nodes: List[Supervised] = []
 
     def start(self) -> "NodeSet":
         env = dict(os.environ)
         for name in self.names:
-            ros_args: List[str] = []
+            params: Dict[str, object] = {}
             if name == "sim" and self.scenario:
-                ros_args = ["--ros-args", "-p", f"scenario_path:={pathlib.Path(self.scenario).resolve()}"]
+                params["scenario_path"] = pathlib.Path(self.scenario).resolve()
             if name == "recorder":  # idle until a run starts a bag (vtap/recorder/start names it by run id)
-                ros_args = ["--ros-args", "-p", "autostart:=false"]
+                params["autostart"] = "false"
+            params.update(self.parameters.get(name, {}))
+            ros_args: List[str] = ["--ros-args"] if params else []
+            for key, value in params.items():
+                ros_args += ["-p", f"{key}:={value}"]
             cmd = [sys.executable, "-m", "vtap_bringup.cli", "node", name, *ros_args]
             out = None
             if self.log_dir is not None:

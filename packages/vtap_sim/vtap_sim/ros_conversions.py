@@ -103,6 +103,22 @@ def plate_chunk(msg: PlateTrajectory) -> PlateChunk:
                       reading_t_s=tuple(float(t) for t in msg.reading_t_s), final=bool(msg.final))
 
 
+def plate_trajectory(chunk: PlateChunk) -> PlateTrajectory:
+    """The PlateTrajectory message of a chunk (the inverse of plate_chunk; stamp and frame as the tapper sends)."""
+    msg = PlateTrajectory()
+    msg.header.frame_id = CONTAINER_FRAME
+    msg.program_id = chunk.program_id
+    msg.chunk_index = int(chunk.chunk_index)
+    msg.final = bool(chunk.final)
+    msg.t_s = float_list(chunk.t_s)
+    msg.z_m = float_list(chunk.z_m)
+    msg.vz_mps = float_list(chunk.vz_mps)
+    msg.horizon_s = float(chunk.horizon_s)
+    msg.reading_tap_index = [int(i) for i in chunk.reading_tap_index]
+    msg.reading_t_s = float_list(chunk.reading_t_s)
+    return msg
+
+
 def diagnostic_status(name: str, level: bytes, message: str, values: Dict[str, Any]) -> DiagnosticStatus:
     status = DiagnosticStatus(name=name, hardware_id="vtap_engine", level=level, message=message)
     status.values = [KeyValue(key=k, value=_fmt(v)) for k, v in values.items()]
