@@ -96,12 +96,21 @@ def _scenario(args: argparse.Namespace):
 def summarise(runs: List[Dict[str, Any]], batches: List[int]) -> Dict[str, Any]:
     """Medians per side (and per batch_steps for the node), the ratios, the subscriber's message rates."""
     bare = [r["steps_per_s"] for r in runs if r["side"] == "bare"]
-    out: Dict[str, Any] = {"bare_steps_per_s_median": statistics.median(bare), "node": {}}
+    bare_cpu = statistics.median(r["cpu_us_per_step"] for r in runs if r["side"] == "bare")
+    out: Dict[str, Any] = {"bare_steps_per_s_median": statistics.median(bare), "bare_cpu_us_per_step_median": bare_cpu,
+                           "node": {}}
     for b in batches:
         mine = [r for r in runs if r["side"] == "node" and r["batch_steps"] == b]
         diag = [r["diagnostics_steps_per_s_median"] for r in mine if r["diagnostics_steps_per_s_median"] is not None]
         node = statistics.median(r["steps_per_s"] for r in mine)
+        physics_cpu = statistics.median(r["cpu_us_per_step"] for r in mine)
+        all_cpu = statistics.median(r["node_all_threads_cpu_us_per_step"] for r in mine)
         out["node"][str(b)] = {
+            "physics_thread_cpu_us_per_step_median": physics_cpu,
+            "all_threads_cpu_us_per_step_median": all_cpu,
+            "listener_cpu_us_per_step_median": statistics.median(r["listener_cpu_us_per_step"] for r in mine),
+            "cpu_ratio_physics_thread": bare_cpu / physics_cpu,
+            "cpu_ratio_all_threads": bare_cpu / all_cpu,
             "steps_per_s_median": node,
             "ratio": node / out["bare_steps_per_s_median"],
             "diagnostics_steps_per_s_median": statistics.median(diag) if diag else None,
@@ -115,14 +124,18 @@ def summarise(runs: List[Dict[str, Any]], batches: List[int]) -> Dict[str, Any]:
 def _print_table(summary: Dict[str, Any], runs: List[Dict[str, Any]], head: str) -> None:
     print(head)
     print(f"{'run':>3} {'side':<5} {'batch':>6} {'steps':>8} {'wall s':>7} {'steps/s':>9} {'diag st/s':>9} "
-          f"{'cloud/s':>7} {'metr/s':>6} {'load1':>5}")
+          f"{'cloud/s':>7} {'metr/s':>6} {'cpu us/st':>9} {'all thr':>7} {'subscr':>6} {'load1':>5}")
     for i, r in enumerate(runs, 1):
         node = r["side"] == "node"
         diag = r.get("diagnostics_steps_per_s_median")
         print(f"{i:>3} {r['side']:<5} {r['batch_steps'] if node else '-':>6} {r['steps']:>8} {r['wall_s']:>7.2f} "
               f"{r['steps_per_s']:>9.1f} {(f'{diag:.1f}' if diag else '-'):>9} "
               f"{(format(r['particles_messages_per_s'], '.2f') if node else '-'):>7} "
-              f"{(format(r['metrics_messages_per_s'], '.2f') if node else '-'):>6} {r['load_1min']:>5.2f}")
+              f"{(format(r['metrics_messages_per_s'], '.2f') if node else '-'):>6} {r['cpu_us_per_step']:>9.2f} "
+              f"{(format(r['node_all_threads_cpu_us_per_step'], '.2f') if node else '-'):>7} "
+              f"{(format(r['listener_cpu_us_per_step'], '.2f') if node else '-'):>6} {r['load_1min']:>5.2f}")
+    print("(cpu us/st: CPU microseconds per step of the bare process / of the node's physics thread; all thr: all the "
+          "node's threads; subscr: the subscriber process)")
     bare = summary["bare_steps_per_s_median"]
     print(f"bare engine: median {bare:.1f} steps/s")
     for b, n in summary["node"].items():
@@ -131,6 +144,10 @@ def _print_table(summary: Dict[str, Any], runs: List[Dict[str, Any]], head: str)
               f"{f'{diag:.1f}' if diag else '-'}) = {n['ratio']:.1%} of bare; subscriber received "
               f"{n['particles_messages_per_s_median']:.2f} clouds/s, {n['metrics_messages_per_s_median']:.2f} "
               f"metrics/s, {n['clock_changes_per_s_median']:.1f} clock ticks/s")
+        print(f"  CPU per step: bare {summary['bare_cpu_us_per_step_median']:.2f} us, node physics thread "
+              f"{n['physics_thread_cpu_us_per_step_median']:.2f} us ({n['cpu_ratio_physics_thread']:.1%}), all node "
+              f"threads {n['all_threads_cpu_us_per_step_median']:.2f} us ({n['cpu_ratio_all_threads']:.1%}), "
+              f"subscriber {n['listener_cpu_us_per_step_median']:.2f} us")
 
 
 def _one_run(args: argparse.Namespace, phase, scenario_path: pathlib.Path, out: pathlib.Path, side: str,
@@ -143,11 +160,14 @@ def _one_run(args: argparse.Namespace, phase, scenario_path: pathlib.Path, out: 
     if side == "bare":
         r = run_bare(phase, args.threads)
         return {"side": side, "batch_steps": None, "steps": r.steps, "wall_s": r.wall_s,
-                "steps_per_s": r.steps_per_s, **load}
+                "steps_per_s": r.steps_per_s, "cpu_us_per_step": 1e6 * r.cpu_s / r.steps, **load}
     n = run_node(phase, scenario_path, args.threads, batch, out / "logs", timeout_s=args.timeout_s)
     f = n.figures
+    # the node's CPU snapshots span the whole phase (first command to the end), the listener's the window
     return {"side": side, "batch_steps": batch, "steps": f["window_steps"], "wall_s": f["window_wall_s"],
-            "steps_per_s": n.steps_per_s, **f, **load}
+            "steps_per_s": n.steps_per_s, "cpu_us_per_step": 1e6 * f["node_physics_thread_cpu_s"] / phase.steps,
+            "node_all_threads_cpu_us_per_step": 1e6 * f["node_cpu_s"] / phase.steps,
+            "listener_cpu_us_per_step": 1e6 * f["listener_cpu_s"] / max(1, f["window_steps"]), **f, **load}
 
 
 def run(args: argparse.Namespace) -> int:

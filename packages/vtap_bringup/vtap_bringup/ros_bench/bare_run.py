@@ -22,6 +22,7 @@ ProgressCallback = Callable[[int, int], None]
 class BareResult:
     steps: int
     wall_s: float
+    cpu_s: float          # CPU time of this process (all its threads) while stepping
     end_time_s: float
 
     @property
@@ -36,6 +37,7 @@ def run_bare(phase: TapPhase, threads: int, on_progress: Optional[ProgressCallba
         exp.plate.submit(chunk, exp.time_s)
     first = int(exp.world.step_count)
     start = time.perf_counter()
+    cpu = time.process_time()
     while True:
         result = exp.advance(ADVANCE_STEPS)
         if on_progress is not None:
@@ -43,8 +45,9 @@ def run_bare(phase: TapPhase, threads: int, on_progress: Optional[ProgressCallba
         if result.steps == 0 or any(isinstance(ev, ProgramFinished) for ev in result.events):
             break
     wall = time.perf_counter() - start
+    cpu = time.process_time() - cpu
     steps = int(exp.world.step_count) - first
     if exp.time_s < phase.end_time_s - 0.5 * phase.dt_s:
         raise RuntimeError(f"the bare run stopped at t = {exp.time_s!r} s before the phase's end "
                            f"{phase.end_time_s!r} s ({exp.plate.describe()})")
-    return BareResult(steps=steps, wall_s=wall, end_time_s=exp.time_s)
+    return BareResult(steps=steps, wall_s=wall, cpu_s=cpu, end_time_s=exp.time_s)

@@ -10,6 +10,7 @@ first /clock change past T0 to the first /clock at or after T1 (wall times of ar
   node_steps_per_s_clock  (sim time advanced / dt) / wall seconds of that window
   diagnostics_steps_per_s the node's own steps_per_s on /diagnostics, values whose 1 s window lies inside it
   particles / metrics     messages and bytes received in the window, per wall second
+  listener_cpu_s          this process's CPU time over the window (what consuming the messages cost)
 """
 from __future__ import annotations
 
@@ -45,6 +46,7 @@ class BenchListenerNode(Node):
         self.end_time_s = end_time_s
         self.dt_s = dt_s
         self.clock_changes: List[Tuple[float, float]] = []   # (wall s, sim s) of every new sim time seen
+        self.cpu_at_change: List[float] = []                 # this process's CPU time [s] at each of them
         self.arrivals: Dict[str, List[Tuple[float, int]]] = {"particles": [], "metrics": []}  # (wall s, bytes)
         self.diagnostics: List[Tuple[float, float]] = []     # (wall s, steps_per_s)
         self._last_sim_s: Optional[float] = None
@@ -67,6 +69,7 @@ class BenchListenerNode(Node):
         if t != self._last_sim_s:
             self._last_sim_s = t
             self.clock_changes.append((time.monotonic(), t))
+            self.cpu_at_change.append(time.process_time())
 
     def _on_diagnostics(self, msg: DiagnosticArray) -> None:
         for status in msg.status:
@@ -81,13 +84,15 @@ class BenchListenerNode(Node):
 
     def summary(self) -> dict:
         """The window's figures (see the module docstring)."""
-        moving = [(w, t) for w, t in self.clock_changes if t > self.start_time_s + 0.5 * self.dt_s]
-        (w1, t1) = moving[0]
-        (w2, t2) = next((w, t) for w, t in moving if t >= self.end_time_s - 0.5 * self.dt_s)
+        moving = [k for k, (_, t) in enumerate(self.clock_changes) if t > self.start_time_s + 0.5 * self.dt_s]
+        first = moving[0]
+        last = next(k for k in moving if self.clock_changes[k][1] >= self.end_time_s - 0.5 * self.dt_s)
+        (w1, t1), (w2, t2) = self.clock_changes[first], self.clock_changes[last]
         wall = w2 - w1
-        out = {"window_wall_s": wall, "window_sim_s": t2 - t1, "window_steps": round((t2 - t1) / self.dt_s),
+        out = {"listener_cpu_s": self.cpu_at_change[last] - self.cpu_at_change[first],
+               "window_wall_s": wall, "window_sim_s": t2 - t1, "window_steps": round((t2 - t1) / self.dt_s),
                "node_steps_per_s_clock": (t2 - t1) / self.dt_s / wall if wall > 0 else float("nan"),
-               "clock_changes_per_s": sum(1 for w, _ in moving if w1 <= w <= w2) / wall if wall > 0 else 0.0}
+               "clock_changes_per_s": (last - first + 1) / wall if wall > 0 else 0.0}
         inside = [v for w, v in self.diagnostics if w1 + DIAGNOSTICS_LAG_S <= w <= w2]
         out["diagnostics_steps_per_s"] = inside
         out["diagnostics_steps_per_s_median"] = statistics.median(inside) if inside else None

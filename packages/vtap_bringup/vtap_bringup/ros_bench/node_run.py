@@ -20,6 +20,7 @@ from vtap_interfaces.msg import PlateTrajectory
 
 from vtap_bringup.experiment_client import DISCOVERY_SETTLE_S, ExperimentClient
 from vtap_bringup.ros_bench.tap_phase import TapPhase
+from vtap_bringup.ros_bench.thread_cpu import cpu_deltas, thread_cpu_s
 from vtap_bringup.supervisor import NodeSet
 from vtap_sim import ros_conversions as conv
 from vtap_sim.simulation_node import QOS_PLATE
@@ -30,7 +31,7 @@ LISTENER_MODULE = "vtap_bringup.ros_bench.listener_node"
 @dataclass(frozen=True)
 class NodeResult:
     batch_steps: int
-    figures: Dict[str, Any]   # the listener's summary (listener_node module docstring)
+    figures: Dict[str, Any]   # the listener's summary (listener_node module docstring) and the node's CPU time
 
     @property
     def steps_per_s(self) -> float:
@@ -74,14 +75,21 @@ def run_node(phase: TapPhase, scenario_path: pathlib.Path, threads: int, batch_s
         plate = client.node.create_publisher(PlateTrajectory, "vtap/plate_trajectory", QOS_PLATE)
         _wait_for_subscriber(plate, "vtap/plate_trajectory", 30.0, nodes.check)
         time.sleep(DISCOVERY_SETTLE_S)  # both directions of every pair discovered (see ExperimentClient)
+        pid = nodes.nodes[0].proc.pid
+        cpu_before = thread_cpu_s(pid)
         for chunk in phase.chunks:
             plate.publish(conv.plate_trajectory(chunk))
         out, _ = listener.communicate(timeout=timeout_s + 30.0)
+        used = cpu_deltas(cpu_before, thread_cpu_s(pid))  # from the first command to the end (a little idle tail)
         nodes.check()
         last = out.strip().splitlines()[-1] if out.strip() else ""
         if listener.returncode != 0 or not last.startswith("{"):
             raise RuntimeError(f"the bench listener failed (exit code {listener.returncode}): {last}")
-        return NodeResult(batch_steps=int(batch_steps), figures=json.loads(last))
+        figures = json.loads(last)
+        figures["node_cpu_s"] = sum(used.values())
+        figures["node_physics_thread_cpu_s"] = max(used.values(), default=0.0)  # the busiest thread: the stepping
+        figures["node_threads"] = len(used)
+        return NodeResult(batch_steps=int(batch_steps), figures=figures)
     finally:
         if listener is not None and listener.poll() is None:
             listener.kill()
