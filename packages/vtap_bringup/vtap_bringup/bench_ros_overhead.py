@@ -6,7 +6,8 @@
 
 The phase (vtap_bringup.ros_bench.tap_phase): the scenario's fill poured and settled once, without ROS, then
 `--taps` taps of its profile from that bed. Alternating rounds (A B A B: the machine is noisy, medians are kept):
-  A  bare:  the same World (Experiment.from_checkpoint, as the node builds it) stepped through the taps, no ROS;
+  A  bare:  the same World (Experiment.from_checkpoint, as the node builds it) stepped through the taps in a fresh
+            process without ROS (python -m vtap_bringup.ros_bench.bare_run);
   B  node:  the real vtap_sim process (checkout params: particles 0.05 s, metrics 0.05 s, clock 1 ms of sim time,
             diagnostics 1 s of wall time, unless the scenario's outputs section sets the first two), driven by
             load_checkpoint and the tapper's PlateTrajectory chunks, with a subscriber process consuming the
@@ -31,6 +32,7 @@ from vtap_bringup.ros_environment import isolate_ros
 
 DEFAULT_SCENARIO = "scenarios/default.yaml"
 DEFAULT_OUTPUT = "build/bench-ros"
+PHASE_FILE = "phase.json"
 
 
 def _batch_list(text: str) -> List[int]:
@@ -150,18 +152,17 @@ def _print_table(summary: Dict[str, Any], runs: List[Dict[str, Any]], head: str)
               f"subscriber {n['listener_cpu_us_per_step_median']:.2f} us")
 
 
-def _one_run(args: argparse.Namespace, phase, scenario_path: pathlib.Path, out: pathlib.Path, side: str,
-             batch: Optional[int]) -> Dict[str, Any]:
-    """One measured run of a side: its row of results (with the load average before it)."""
-    from vtap_bringup.ros_bench.bare_run import run_bare
+def _one_run(args: argparse.Namespace, phase, out: pathlib.Path, side: str, batch: Optional[int]) -> Dict[str, Any]:
+    """One measured run of a side, each in fresh processes: its row of results (with the load average before it)."""
+    from vtap_bringup.ros_bench.bare_run import run_bare_subprocess
     from vtap_bringup.ros_bench.node_run import run_node
 
     load = _load()
     if side == "bare":
-        r = run_bare(phase, args.threads)
+        r = run_bare_subprocess(out / PHASE_FILE, args.threads)
         return {"side": side, "batch_steps": None, "steps": r.steps, "wall_s": r.wall_s,
                 "steps_per_s": r.steps_per_s, "cpu_us_per_step": 1e6 * r.cpu_s / r.steps, **load}
-    n = run_node(phase, scenario_path, args.threads, batch, out / "logs", timeout_s=args.timeout_s)
+    n = run_node(phase, args.threads, batch, out / "logs", timeout_s=args.timeout_s)
     f = n.figures
     # the node's CPU snapshots span the whole phase (first command to the end), the listener's the window
     return {"side": side, "batch_steps": batch, "steps": f["window_steps"], "wall_s": f["window_wall_s"],
@@ -178,13 +179,12 @@ def run(args: argparse.Namespace) -> int:
     out = pathlib.Path(args.output_dir)
     out.mkdir(parents=True, exist_ok=True)
     scenario = _scenario(args)
-    scenario_path = out / "scenario.yaml"
-    scenario_path.write_text(scenario.to_yaml(), encoding="utf-8")
     say = lambda text: print(f"bench-ros: {text}", file=sys.stderr, flush=True)  # noqa: E731
     say(f"ROS domain {domain}; pouring {scenario.name} ({scenario.fill.count or scenario.fill.mass_kg} "
         f"{'grains' if scenario.fill.count else 'kg'}) once, without ROS ...")
     t = time.monotonic()
     phase = prepare_tap_phase(scenario, args.taps, out, threads=args.threads)
+    phase.save(out / PHASE_FILE)
     say(f"poured {phase.grains} grains in {time.monotonic() - t:.0f} s; the phase: {phase.taps} taps = "
         f"{phase.end_time_s - phase.start_time_s:.4g} s of sim time = {phase.steps} steps of {phase.dt_s:.4g} s")
     plan = [("bare", None)] + [("node", b) for b in args.batch_steps]
@@ -196,7 +196,7 @@ def run(args: argparse.Namespace) -> int:
             for side, batch in plan:
                 label = "bare engine" if side == "bare" else f"node, batch_steps {batch}"
                 say(f"round {round_index + 1}/{args.rounds}: {label} ...")
-                row = _one_run(args, phase, scenario_path, out, side, batch)
+                row = _one_run(args, phase, out, side, batch)
                 row["round"] = round_index + 1
                 runs.append(row)
                 progress.update(len(runs), total, f"{label}: {row['steps_per_s']:.1f} steps/s, "

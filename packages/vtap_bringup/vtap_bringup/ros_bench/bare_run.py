@@ -1,11 +1,22 @@
 """Side A of the ROS overhead benchmark: the tap phase on the bare engine, no ROS in the process.
 
+    python -m vtap_bringup.ros_bench.bare_run --phase phase.json [--threads 1]   # one JSON line: steps, wall_s, ...
+
+The benchmark runs it as a fresh child process, like the node (same start from a checkpoint, no state left from
+the pour in the measuring process).
+
 The World is built exactly as the node builds it (vtap_sim.experiment.Experiment.from_checkpoint, the node's
 load_checkpoint path), the same plate chunks are submitted and it is advanced in large batches (the headless
 runner's batch size), so what is timed is the engine's stepping plus the same commanded readings the node takes.
 """
 from __future__ import annotations
 
+import argparse
+import dataclasses
+import json
+import pathlib
+import subprocess
+import sys
 import time
 from dataclasses import dataclass
 from typing import Callable, Optional
@@ -51,3 +62,27 @@ def run_bare(phase: TapPhase, threads: int, on_progress: Optional[ProgressCallba
         raise RuntimeError(f"the bare run stopped at t = {exp.time_s!r} s before the phase's end "
                            f"{phase.end_time_s!r} s ({exp.plate.describe()})")
     return BareResult(steps=steps, wall_s=wall, cpu_s=cpu, end_time_s=exp.time_s)
+
+
+def run_bare_subprocess(phase_file: pathlib.Path, threads: int, timeout_s: float = 3600.0) -> BareResult:
+    """run_bare in a fresh child process (python -m vtap_bringup.ros_bench.bare_run)."""
+    proc = subprocess.run([sys.executable, "-m", "vtap_bringup.ros_bench.bare_run", "--phase", str(phase_file),
+                           "--threads", str(int(threads))], capture_output=True, text=True, timeout=timeout_s)
+    lines = proc.stdout.strip().splitlines()
+    if proc.returncode != 0 or not lines:
+        raise RuntimeError(f"the bare run failed (exit code {proc.returncode}): {proc.stderr.strip()[-2000:]}")
+    return BareResult(**json.loads(lines[-1]))
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description="One bare-engine run of a saved tap phase (prints JSON).")
+    parser.add_argument("--phase", required=True, help="phase JSON written by TapPhase.save")
+    parser.add_argument("--threads", type=int, default=1)
+    args = parser.parse_args(argv)
+    result = run_bare(TapPhase.load(pathlib.Path(args.phase)), args.threads)
+    print(json.dumps(dataclasses.asdict(result)), flush=True)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -54,12 +54,12 @@ def _wait_for_subscriber(publisher, what: str, timeout_s: float, check) -> None:
         time.sleep(0.05)
 
 
-def run_node(phase: TapPhase, scenario_path: pathlib.Path, threads: int, batch_steps: int,
+def run_node(phase: TapPhase, threads: int, batch_steps: int,
              log_dir: pathlib.Path, timeout_s: float = 900.0, parameters: Optional[Dict[str, object]] = None
              ) -> NodeResult:
     """Start the node and the subscriber, restore the bed, send the taps, return what the subscriber measured."""
     params = {"threads": int(threads), "batch_steps": int(batch_steps), **(parameters or {})}
-    nodes = NodeSet(["sim"], scenario=str(scenario_path), log_dir=log_dir, parameters={"sim": params}).start()
+    nodes = NodeSet(["sim"], scenario=str(phase.scenario_path), log_dir=log_dir, parameters={"sim": params}).start()
     client = listener = None
     try:
         client = ExperimentClient(check=nodes.check)
