@@ -95,8 +95,19 @@ def _scenario(args: argparse.Namespace):
     return with_changes(scenario, scenario.name, changes) if changes else scenario
 
 
+def _paired_ratios(runs: List[Dict[str, Any]], batch: int, key: str, invert: bool = False) -> List[float]:
+    """node / bare of `key` within each round (the two runs minutes apart, not the whole series apart)."""
+    out = []
+    for r in {run["round"] for run in runs}:
+        bare = next(x[key] for x in runs if x["round"] == r and x["side"] == "bare")
+        node = next(x[key] for x in runs if x["round"] == r and x["side"] == "node" and x["batch_steps"] == batch)
+        out.append(bare / node if invert else node / bare)
+    return out
+
+
 def summarise(runs: List[Dict[str, Any]], batches: List[int]) -> Dict[str, Any]:
-    """Medians per side (and per batch_steps for the node), the ratios, the subscriber's message rates."""
+    """Medians per side (and per batch_steps for the node), the ratios (of the medians, and the median of the
+    per-round ratios), the node's own engine time share, the subscriber's message rates."""
     bare = [r["steps_per_s"] for r in runs if r["side"] == "bare"]
     bare_cpu = statistics.median(r["cpu_us_per_step"] for r in runs if r["side"] == "bare")
     out: Dict[str, Any] = {"bare_steps_per_s_median": statistics.median(bare), "bare_cpu_us_per_step_median": bare_cpu,
@@ -107,7 +118,13 @@ def summarise(runs: List[Dict[str, Any]], batches: List[int]) -> Dict[str, Any]:
         node = statistics.median(r["steps_per_s"] for r in mine)
         physics_cpu = statistics.median(r["cpu_us_per_step"] for r in mine)
         all_cpu = statistics.median(r["node_all_threads_cpu_us_per_step"] for r in mine)
+        shares = [r["engine_time_share_median"] for r in mine if r.get("engine_time_share_median") is not None]
+        paired = _paired_ratios(runs, b, "steps_per_s")
         out["node"][str(b)] = {
+            "paired_ratios": paired,
+            "paired_ratio_median": statistics.median(paired),
+            "engine_time_share_median": statistics.median(shares) if shares else None,
+            "paired_cpu_ratios_physics_thread": _paired_ratios(runs, b, "cpu_us_per_step", invert=True),
             "physics_thread_cpu_us_per_step_median": physics_cpu,
             "all_threads_cpu_us_per_step_median": all_cpu,
             "listener_cpu_us_per_step_median": statistics.median(r["listener_cpu_us_per_step"] for r in mine),
@@ -142,6 +159,10 @@ def _print_table(summary: Dict[str, Any], runs: List[Dict[str, Any]], head: str)
     print(f"bare engine: median {bare:.1f} steps/s")
     for b, n in summary["node"].items():
         diag = n["diagnostics_steps_per_s_median"]
+        share = n["engine_time_share_median"]
+        print(f"node batch_steps {b}: node / bare within each round {', '.join(f'{x:.1%}' for x in n['paired_ratios'])}"
+              f" -> median {n['paired_ratio_median']:.1%}; the node's engine time share (/diagnostics) "
+              f"{f'{share:.1%}' if share is not None else '- (runs shorter than 3 s)'}")
         print(f"node batch_steps {b}: median {n['steps_per_s_median']:.1f} steps/s (from /clock; /diagnostics "
               f"{f'{diag:.1f}' if diag else '-'}) = {n['ratio']:.1%} of bare; subscriber received "
               f"{n['particles_messages_per_s_median']:.2f} clouds/s, {n['metrics_messages_per_s_median']:.2f} "

@@ -23,6 +23,7 @@ Stepping rules (why the physics does not depend on when anything is called, only
 from __future__ import annotations
 
 import math
+import time
 from dataclasses import dataclass, field
 from typing import Any, List, Optional, Union
 
@@ -125,6 +126,7 @@ class Experiment:
         self._pour: Optional[_Pour] = None
         self._solid_volume_m3: float = 0.0
         self._mass_kg: float = 0.0
+        self.step_wall_s: float = 0.0  # wall time spent inside World.step (the node reports its share of wall time)
 
     @classmethod
     def from_checkpoint(cls, scenario: Scenario, path: str, threads: int = 0) -> "Experiment":
@@ -194,7 +196,9 @@ class Experiment:
 
     def _step(self, n: int) -> None:
         if n > 0:
+            start = time.perf_counter()
             self.world.step(int(n))
+            self.step_wall_s += time.perf_counter() - start
 
     def advance(self, max_steps: int, until_s: Optional[float] = None) -> AdvanceResult:
         """Step at most max_steps (and not beyond the first step at or after until_s, if given); returns the steps

@@ -105,7 +105,8 @@ class SimulationNode(Node):
         self._rate_steps = 0
         self._rate_wall = time.monotonic()
         self._rate_sim = 0.0
-        self._last_rate = (0.0, 0.0)
+        self._rate_step_wall = 0.0
+        self._last_rate = (0.0, 0.0, 0.0)
         self._simulator_api: Optional[SimulatorApi] = None
 
         group = ReentrantCallbackGroup()
@@ -174,7 +175,7 @@ class SimulationNode(Node):
             result = exp.advance(int(self.get_parameter("batch_steps").value),
                                  until_s=until if until > t_before else None)
             self._handle_events(exp, result.events)
-            self._count_rate(result.steps, exp.time_s - t_before)
+            self._count_rate(result.steps, exp.time_s - t_before, exp.step_wall_s)
             if result.steps:
                 self._publish_due(exp)
             self._check_program_timeout(exp, result.steps)
@@ -234,14 +235,18 @@ class SimulationNode(Node):
         if rtf > 0 and steps:
             time.sleep(min(1.0, exp.world.dt_s * steps / rtf))
 
-    def _count_rate(self, steps: int, sim_dt: float) -> None:
+    def _count_rate(self, steps: int, sim_dt: float, step_wall_s: float) -> None:
+        """Rates over windows of >= 1 s of wall time: steps/s, real-time factor, and the share of the wall time the
+        engine stepped (World.step; the rest is this node's publishing, bookkeeping and waiting)."""
         self._rate_steps += steps
         self._rate_sim += sim_dt
         now = time.monotonic()
         if now - self._rate_wall >= 1.0:
             wall = now - self._rate_wall
-            self._last_rate = (self._rate_steps / wall, self._rate_sim / wall)
+            share = (step_wall_s - self._rate_step_wall) / wall
+            self._last_rate = (self._rate_steps / wall, self._rate_sim / wall, share)
             self._rate_steps, self._rate_sim, self._rate_wall = 0, 0.0, now
+            self._rate_step_wall = step_wall_s
 
     def _on_fault(self, exc: Exception) -> None:
         self._fault = f"{type(exc).__name__}: {exc}"
@@ -266,9 +271,9 @@ class SimulationNode(Node):
         with self._lock:
             values = self._experiment.diagnostics() if self._experiment else {"mode": "no scenario"}
             name = self._experiment.scenario.name if self._experiment else ""
-        steps_per_s, rtf = self._last_rate
+        steps_per_s, rtf, share = self._last_rate
         values = {"scenario": name, "paused": self._paused, "steps_per_s": steps_per_s, "real_time_factor": rtf,
-                  **values}
+                  "engine_time_share": share, **values}
         level = DiagnosticStatus.ERROR if self._fault else DiagnosticStatus.OK
         status = conv.diagnostic_status("vtap_sim: engine", level, self._fault or values["mode"], values)
         msg = DiagnosticArray(status=[status])
@@ -303,6 +308,7 @@ class SimulationNode(Node):
 
     def _install(self, exp: Experiment) -> None:
         self._experiment = exp
+        self._rate_step_wall = exp.step_wall_s  # a new World: its own stepping-time counter
         self._fault = ""
         out = exp.scenario.outputs
         self._particles_period_s = out.particle_publish_period_s

@@ -9,6 +9,8 @@ on /clock has reached T1 (and exits 0), or an error line and exit 1 on timeout. 
 first /clock change past T0 to the first /clock at or after T1 (wall times of arrival here):
   node_steps_per_s_clock  (sim time advanced / dt) / wall seconds of that window
   diagnostics_steps_per_s the node's own steps_per_s on /diagnostics, values whose 1 s window lies inside it
+  engine_time_share       the node's engine_time_share on /diagnostics (the same windows): the part of the wall time
+                          its physics thread spent inside World.step; what the node keeps of the engine's rate
   particles / metrics     messages and bytes received in the window, per wall second
   listener_cpu_s          this process's CPU time over the window (what consuming the messages cost)
 """
@@ -48,7 +50,7 @@ class BenchListenerNode(Node):
         self.clock_changes: List[Tuple[float, float]] = []   # (wall s, sim s) of every new sim time seen
         self.cpu_at_change: List[float] = []                 # this process's CPU time [s] at each of them
         self.arrivals: Dict[str, List[Tuple[float, int]]] = {"particles": [], "metrics": []}  # (wall s, bytes)
-        self.diagnostics: List[Tuple[float, float]] = []     # (wall s, steps_per_s)
+        self.diagnostics: List[Tuple[float, float, float]] = []  # (wall s, steps_per_s, engine_time_share)
         self._last_sim_s: Optional[float] = None
         self.create_subscription(PointCloud2, "vtap/particles", lambda b: self._count("particles", b),
                                  QOS_PARTICLES, raw=True)
@@ -76,7 +78,8 @@ class BenchListenerNode(Node):
             if status.name == ENGINE_STATUS:
                 values = {kv.key: kv.value for kv in status.values}
                 if "steps_per_s" in values:
-                    self.diagnostics.append((time.monotonic(), float(values["steps_per_s"])))
+                    self.diagnostics.append((time.monotonic(), float(values["steps_per_s"]),
+                                             float(values.get("engine_time_share", "nan"))))
 
     @property
     def finished(self) -> bool:
@@ -93,9 +96,11 @@ class BenchListenerNode(Node):
                "window_wall_s": wall, "window_sim_s": t2 - t1, "window_steps": round((t2 - t1) / self.dt_s),
                "node_steps_per_s_clock": (t2 - t1) / self.dt_s / wall if wall > 0 else float("nan"),
                "clock_changes_per_s": (last - first + 1) / wall if wall > 0 else 0.0}
-        inside = [v for w, v in self.diagnostics if w1 + DIAGNOSTICS_LAG_S <= w <= w2]
-        out["diagnostics_steps_per_s"] = inside
-        out["diagnostics_steps_per_s_median"] = statistics.median(inside) if inside else None
+        inside = [(v, share) for w, v, share in self.diagnostics if w1 + DIAGNOSTICS_LAG_S <= w <= w2]
+        out["diagnostics_steps_per_s"] = [v for v, _ in inside]
+        out["diagnostics_steps_per_s_median"] = statistics.median(v for v, _ in inside) if inside else None
+        out["engine_time_share"] = [share for _, share in inside]
+        out["engine_time_share_median"] = statistics.median(share for _, share in inside) if inside else None
         for topic, arrivals in self.arrivals.items():
             got = [b for w, b in arrivals if w1 <= w <= w2]
             out[f"{topic}_messages"] = len(got)
