@@ -55,6 +55,16 @@ def _positive_int(text: str) -> int:
     return value
 
 
+def _node_param(text: str) -> tuple:
+    name, sep, value = text.partition(":=")
+    if not sep or not name or not value:
+        raise argparse.ArgumentTypeError(f"--node-param {text!r}: NAME:=VALUE")
+    if name in ("threads", "batch_steps", "scenario_path"):
+        raise argparse.ArgumentTypeError(f"--node-param {name}: set by the benchmark (use --threads / --batch-steps "
+                                         "/ --scenario)")
+    return name, value
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="python -m vtap_bringup.bench_ros_overhead",
                                 description=__doc__.split("\n\n")[0], formatter_class=argparse.RawTextHelpFormatter)
@@ -69,6 +79,8 @@ def build_parser() -> argparse.ArgumentParser:
                    help="override the scenario's outputs.particle_publish_period_s")
     p.add_argument("--metrics-period-s", type=float, default=None,
                    help="override the scenario's outputs.metrics_period_s")
+    p.add_argument("--node-param", action="append", default=[], type=_node_param, metavar="NAME:=VALUE",
+                   help="another vtap_sim parameter for the node runs (repeatable), e.g. clock_publish_period_s:=0.01")
     p.add_argument("--domain-id", type=int, default=None, help="ROS domain (default: a quiet random one)")
     p.add_argument("-o", "--output-dir", default=DEFAULT_OUTPUT, help=f"results (default {DEFAULT_OUTPUT})")
     p.add_argument("--timeout-s", type=float, default=900.0, help="wall time one node run may take (default 900)")
@@ -183,7 +195,7 @@ def _one_run(args: argparse.Namespace, phase, out: pathlib.Path, side: str, batc
         r = run_bare_subprocess(out / PHASE_FILE, args.threads)
         return {"side": side, "batch_steps": None, "steps": r.steps, "wall_s": r.wall_s,
                 "steps_per_s": r.steps_per_s, "cpu_us_per_step": 1e6 * r.cpu_s / r.steps, **load}
-    n = run_node(phase, args.threads, batch, out / "logs", timeout_s=args.timeout_s)
+    n = run_node(phase, args.threads, batch, out / "logs", timeout_s=args.timeout_s, parameters=dict(args.node_param))
     f = n.figures
     # the node's CPU snapshots span the whole phase (first command to the end), the listener's the window
     return {"side": side, "batch_steps": batch, "steps": f["window_steps"], "wall_s": f["window_wall_s"],
@@ -227,16 +239,16 @@ def run(args: argparse.Namespace) -> int:
     head = (f"ROS overhead of the simulation node: scenario {scenario.name}, {phase.grains} grains, {phase.taps} taps "
             f"({phase.steps} steps of dt {phase.dt_s:.4g} s), threads {args.threads}, particles every "
             f"{o.particle_publish_period_s:g} s, metrics every {o.metrics_period_s:g} s of sim time, {args.rounds} "
-            f"rounds A B")
+            f"rounds A B" + "".join(f", {k} {v}" for k, v in args.node_param))
     _print_table(summary, runs, head)
-    results = {"scenario": scenario.name, "scenario_path": str(args.scenario), "grains": phase.grains,
+    results = {"title": head, "scenario": scenario.name, "scenario_path": str(args.scenario), "grains": phase.grains,
                "taps": phase.taps, "dt_s": phase.dt_s, "phase_steps": phase.steps, "threads": args.threads,
                "particle_publish_period_s": o.particle_publish_period_s, "metrics_period_s": o.metrics_period_s,
                "rounds": args.rounds, "batch_steps": args.batch_steps, "ros_domain_id": domain,
+               "node_parameters": dict(args.node_param),
                "runs": runs, "summary": summary}
     (out / "results.json").write_text(json.dumps(results, indent=1), encoding="utf-8")
-    ratios = {int(b): n["ratio"] for b, n in summary["node"].items()}
-    png = rates_png(runs, ratios, head, out / "bench_ros_overhead.png")
+    png = rates_png(runs, summary, head, out / "bench_ros_overhead.png")
     say(f"wrote {out / 'results.json'} and {png}")
     return 0
 
