@@ -4,6 +4,7 @@
     client.load_scenario("scenarios/smoke.yaml")      # LoadScenario
     poured = client.pour()                            # Pour action -> bulk reading
     result = client.run_taps(goal, on_feedback=...)   # RunTaps action, feedback after every tap
+    client.load_checkpoint("bed.vtap")                # Checkpoint: a saved bed instead of a pour
     client.close()
 """
 from __future__ import annotations
