@@ -27,7 +27,7 @@ ENGINE_SOURCES    := $(shell find engine/CMakeLists.txt engine/pyproject.toml en
 PACKAGE_DIRS      := $(sort $(dir $(wildcard packages/*/setup.py)))
 PACKAGE_SOURCES   := $(shell find packages -type f -not -name '*.pyc' -not -path '*.egg-info*' -not -path '*/build/*')
 
-.PHONY: help setup demo test test-all validate validate-full env bench bench-peers bench-scale clean distclean
+.PHONY: help setup demo test test-all validate validate-full env bench bench-peers bench-scale bench-ros clean distclean
 
 help:
 	@echo "make demo    run the default experiment (sets everything up first)"
@@ -37,6 +37,7 @@ help:
 	@echo "make bench   engine micro-benchmarks (prints figures)"
 	@echo "make bench-peers  vtap vs LAMMPS and LIGGGHTS on the same beds, side by side"
 	@echo "make bench-scale  a 1e6-grain lattice bed stepping, a 1e7-grain triangulation build (~11 GiB)"
+	@echo "make bench-ros  the simulation node's step rate vs the bare engine's, side by side (ROS overhead)"
 	@echo "make test-all  tests including the slow ones"
 	@echo "make validate  the quick validation suite (scaled scenarios, minutes); writes docs/validation.md"
 	@echo "make validate-full  the full-size validation (hours); writes runs/validate-full/validation.md"
@@ -114,6 +115,10 @@ bench-peers: setup
 bench-scale: setup
 	$(PY) engine/bench/bench_scale.py step
 	$(PY) engine/bench/bench_scale.py build
+
+# The simulation node (real process, DDS, a subscriber) against the bare engine on the same tap phase (issue 7).
+bench-ros: setup
+	nice -n 10 $(PY) -m vtap_bringup.bench_ros_overhead $(BENCH_ROS_ARGS)
 
 env: setup
 	@echo "Entering a shell with the vtap venv active (exit to leave)."
