@@ -140,6 +140,31 @@ def stacked_bed(kind: str, n: int, unit_path: Path, threads: int = 1):
     return w
 
 
+def renumber_bed(kind: str, path: Path) -> None:
+    """Rewrite a cached bed with its grains numbered along a Morton curve (insertion.spatial_order), as vtap's
+    insertion numbers them now; beds poured before that have random numbering, which makes two threads take the
+    all-slots schedule. The tangential springs are dropped (a new World is made): the bed relaxes within the
+    warm-up steps, and every code then starts from the renumbered state."""
+    import numpy as np
+    import vtap_engine as ve
+    from vtap_engine import insertion
+
+    old = ve.World.load(str(path))
+    order = insertion.spatial_order(np.array(old.positions))
+    radius, _ = bed_geometry(kind, old.n_particles)
+    w = ve.World(contact_model="hertz_mindlin", seed=7, threads=1)
+    m = w.add_material(**dict(MATERIAL, youngs_modulus_pa=YOUNGS_MODULUS_PA[kind]))
+    w.add_cylinder(radius_m=radius, z_bottom_m=0.0, height_m=1.0, closed_bottom=True, material=m)
+    w.add_spheres(np.array(old.positions)[order], np.array(old.radii)[order], material=m,
+                  velocities_mps=np.array(old.velocities)[order])
+    np.asarray(w.angular_velocities)[:] = np.array(old.angular_velocities)[order]
+    w.max_overlap_ratio = old.max_overlap_ratio
+    w.rebuild_fraction = old.rebuild_fraction
+    w.dt_s = old.dt_s
+    w.save(str(path))
+    print(f"  renumbered {path.name} along a Morton curve", flush=True)
+
+
 def pour(kind: str, n: int, path: Path, budget_s: float, threads: int, save_every_s: float) -> None:
     """Pour (or, if a cached unsettled bed exists, keep settling it) for at most budget_s of wall time."""
     import vtap_engine as ve
@@ -272,6 +297,8 @@ def main() -> None:
     ap.add_argument("--omp-passive", action="store_true",
                     help="force OMP_WAIT_POLICY=PASSIVE (vtap_engine's default unless the variable is set; "
                          "run with OMP_WAIT_POLICY=ACTIVE to measure spinning threads)")
+    ap.add_argument("--renumber", action="store_true",
+                    help="rewrite the cached beds with Morton numbering (beds poured before insertion did it)")
     ap.add_argument("--_measure", nargs=3, help=argparse.SUPPRESS)
     args = ap.parse_args()
     if args._measure:
@@ -291,6 +318,8 @@ def main() -> None:
             if not path.exists() or (args.resume and not json.loads(meta_path.read_text())["settled"]):
                 print(f"pouring {kind} bed of {n} grains (cached at {path}) ...", flush=True)
                 pour(kind, n, path, budget, args.pour_threads, args.save_every_s)
+            if args.renumber:
+                renumber_bed(kind, path)
             meta = json.loads(meta_path.read_text())
             if args.pour_only:
                 continue

@@ -141,6 +141,7 @@ def main() -> int:
                          "--pour-time-s and compare the packing fractions (minutes per code)")
     ap.add_argument("--pour-time-s", type=float, default=0.3, help="simulated time of the P3 pour")
     args = ap.parse_args()
+    args.out = args.out.resolve()  # the peers run with the work directory as cwd
     codes = args.codes.split(",")
     if set(codes) - {"vtap", *PEERS}:
         ap.error(f"--codes: unknown {sorted(set(codes) - {'vtap', *PEERS})}; allowed: vtap, lammps, liggghts")
