@@ -81,16 +81,23 @@ def bed_geometry(kind: str, n: int) -> tuple[float, object]:
     return max(radius, 2.5e-3), spec
 
 
-def new_bed(kind: str, n: int, threads: int = 1):
-    """The unpoured bed: n grains placed without overlap in a loose column in the cylinder, at rest (seeded)."""
-    import numpy as np
+def empty_bed(kind: str, radius: float, threads: int):
+    """(World, material id): the bench's material for `kind` and its closed cylinder, no grains yet."""
     import vtap_engine as ve
-    from vtap_engine import insertion
 
-    radius, spec = bed_geometry(kind, n)
     w = ve.World(contact_model="hertz_mindlin", seed=7, threads=threads)
     m = w.add_material(**dict(MATERIAL, youngs_modulus_pa=YOUNGS_MODULUS_PA[kind]))
     w.add_cylinder(radius_m=radius, z_bottom_m=0.0, height_m=1.0, closed_bottom=True, material=m)
+    return w, m
+
+
+def new_bed(kind: str, n: int, threads: int = 1):
+    """The unpoured bed: n grains placed without overlap in a loose column in the cylinder, at rest (seeded)."""
+    import numpy as np
+    from vtap_engine import insertion
+
+    radius, spec = bed_geometry(kind, n)
+    w, m = empty_bed(kind, radius, threads)
     diameters = spec.sample_diameters_m(count=n, seed=3)
     radii = 0.5 * diameters
     if kind == "trimodal":
@@ -130,9 +137,7 @@ def stacked_bed(kind: str, n: int, unit_path: Path, threads: int = 1):
     xyz, radii = np.array(unit.positions), np.array(unit.radii)
     copy_height = float(np.max(xyz[:, 2] + radii) - np.min(xyz[:, 2] - radii)) + STACK_GAP_M
     radius, _ = bed_geometry(kind, n)
-    w = ve.World(contact_model="hertz_mindlin", seed=7, threads=threads)
-    m = w.add_material(**dict(MATERIAL, youngs_modulus_pa=YOUNGS_MODULUS_PA[kind]))
-    w.add_cylinder(radius_m=radius, z_bottom_m=0.0, height_m=1.0, closed_bottom=True, material=m)
+    w, m = empty_bed(kind, radius, threads)
     for k in range(n // STACK_UNIT_GRAINS):  # each copy keeps its numbering; copies go bottom to top
         w.add_spheres(xyz + np.array([0.0, 0.0, k * copy_height]), radii, material=m)
     w.max_overlap_ratio = unit.max_overlap_ratio
@@ -152,9 +157,7 @@ def renumber_bed(kind: str, path: Path) -> None:
     old = ve.World.load(str(path))
     order = insertion.spatial_order(np.array(old.positions))
     radius, _ = bed_geometry(kind, old.n_particles)
-    w = ve.World(contact_model="hertz_mindlin", seed=7, threads=1)
-    m = w.add_material(**dict(MATERIAL, youngs_modulus_pa=YOUNGS_MODULUS_PA[kind]))
-    w.add_cylinder(radius_m=radius, z_bottom_m=0.0, height_m=1.0, closed_bottom=True, material=m)
+    w, m = empty_bed(kind, radius, threads=1)
     w.add_spheres(np.array(old.positions)[order], np.array(old.radii)[order], material=m,
                   velocities_mps=np.array(old.velocities)[order])
     np.asarray(w.angular_velocities)[:] = np.array(old.angular_velocities)[order]

@@ -27,16 +27,12 @@ import sys
 import time
 
 import numpy as np
+from bench_engine import rss_bytes
 
 RADIUS_M = 1e-3
 MATERIAL = dict(density_kgpm3=2500.0, youngs_modulus_pa=5e6, poisson_ratio=0.3, restitution=0.5, friction=0.5)
 SPACING_M = 2.0 * RADIUS_M * (1.0 - 1e-3)   # neighbours overlap by 0.1 % of a diameter: touching from step 0
 JITTER_M = 5e-4 * RADIUS_M
-
-
-def rss_bytes() -> int:
-    with open("/proc/self/statm") as f:
-        return int(f.read().split()[1]) * os.sysconf("SC_PAGE_SIZE")
 
 
 def peak_rss_bytes() -> int:
