@@ -42,6 +42,43 @@ add_library(vtap_core STATIC ${VTAP_CORE_SOURCES})
 target_include_directories(vtap_core PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/include")
 target_link_libraries(vtap_core PUBLIC CGAL::CGAL Eigen3::Eigen OpenMP::OpenMP_CXX)
 target_compile_options(vtap_core PRIVATE -Wall -Wextra)
+
+# Instruction set. make setup builds the engine on the machine that runs it, so by default ("auto") it targets the
+# x86-64-v3 level (AVX2, FMA) when the build machine's CPU has it: the force loop then needs ~20 % fewer
+# instructions and runs ~20 % faster (docs/performance.md). "generic" keeps baseline x86-64 (SSE2) code, for a
+# build copied to other machines or run under valgrind; any other value is passed to -march.
+# Fused multiply-adds round differently from a multiply and an add, so results differ in the last bits between
+# builds; within one build they are bit-identical for any thread count (tests/test_world_state.py). CGAL's
+# filtered predicates were derived for separately rounded operations: contact_detector.cpp gets no contraction.
+set(VTAP_ENGINE_ARCH "auto" CACHE STRING "Instruction set of the engine: auto, generic, or a -march value")
+include(CheckCXXCompilerFlag)
+include(CheckCXXSourceRuns)
+set(VTAP_ENGINE_MARCH "")
+if(VTAP_ENGINE_ARCH STREQUAL "auto")
+  check_cxx_compiler_flag("-march=x86-64-v3" VTAP_COMPILER_HAS_X86_64_V3)
+  if(VTAP_COMPILER_HAS_X86_64_V3)
+    check_cxx_source_runs("
+      int main() {
+        __builtin_cpu_init();
+        return (__builtin_cpu_supports(\"avx2\") && __builtin_cpu_supports(\"fma\") &&
+                __builtin_cpu_supports(\"bmi2\") && __builtin_cpu_supports(\"movbe\")) ? 0 : 1;
+      }" VTAP_CPU_HAS_X86_64_V3)
+    if(VTAP_CPU_HAS_X86_64_V3)
+      set(VTAP_ENGINE_MARCH "x86-64-v3")
+    endif()
+  endif()
+elseif(NOT VTAP_ENGINE_ARCH STREQUAL "generic")
+  set(VTAP_ENGINE_MARCH "${VTAP_ENGINE_ARCH}")
+endif()
+if(VTAP_ENGINE_MARCH)
+  message(STATUS "vtap engine: -march=${VTAP_ENGINE_MARCH}")
+  target_compile_options(vtap_core PUBLIC "-march=${VTAP_ENGINE_MARCH}")
+  set_source_files_properties("${CMAKE_CURRENT_SOURCE_DIR}/src/contact_detector.cpp" PROPERTIES
+                              COMPILE_OPTIONS "-ffp-contract=off")
+else()
+  message(STATUS "vtap engine: generic x86-64 code")
+endif()
+target_compile_definitions(vtap_core PUBLIC VTAP_ENGINE_MARCH="${VTAP_ENGINE_MARCH}")
 target_compile_definitions(vtap_core PUBLIC VTAP_ENGINE_VERSION="${PROJECT_VERSION}")
 
 # ---- Python module ---------------------------------------------------------------------------------------------

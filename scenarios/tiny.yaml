@@ -42,9 +42,11 @@ tap:
   extension_taps: 2
   extension_tolerance_percent: 5.0
   max_taps: 6
-  # at rest 0.1 s before each reading (the default 0.5 s would triple this scenario's tap time): measured, this bed's
-  # read height comes within 1e-3 grain diameters of its final level 61 ms after the end of the cycle
-  rest_before_reading_s: 0.1
+  # at rest 0.15 s before each reading (the default 0.5 s would triple this scenario's tap time): measured, this
+  # bed's read height comes within 1e-3 grain diameters of its final level 61 ms after the end of the cycle, but a
+  # few grains may still creep after 0.1 s (kinetic energy at the tap-2 reading 7.5e-10 J or 1.5e-8 J after 0.1 s,
+  # depending on the build's rounding; 1.6e-11 / 3.7e-11 J after 0.15 s, against 5e-7 J at the end of the cycle)
+  rest_before_reading_s: 0.15
 outputs:
   particle_publish_period_s: 0.05
   metrics_period_s: 0.1

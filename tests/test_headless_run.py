@@ -6,7 +6,7 @@ density after every tap, the same bulk packing, the same tester's report. The ph
 plate protocol makes it independent of message timing, so the agreement is to rounding (1e-12 relative, the
 densities go through float64 messages unchanged); a mismatch means the runner does not take the node set's steps.
 A pour-only variant (tap.schedule: []) gives the same bulk reading through `vtap run` and headless. tiny.yaml rests
-0.1 s before each of its program's readings (tap.rest_before_reading_s), so the agreement also shows that the
+0.15 s before each of its program's readings (tap.rest_before_reading_s), so the agreement also shows that the
 tapper node plans the same rests as the headless runner; the last test shows what the rest does to a reading.
 """
 import json
@@ -65,7 +65,7 @@ def test_a_pour_only_scenario_runs_headless_and_through_vtap_run(tmp_path):
 def test_the_program_reads_the_bed_at_the_end_of_the_rest_when_it_is_still():
     tiny = vtap_scenario.load_file(REPO / "scenarios" / "tiny.yaml")
     rest_s = tiny.tap.rest_before_reading_s
-    assert rest_s == 0.1
+    assert rest_s == 0.15
     rested = run_headless(tiny)
     hurried = run_headless(with_changes(tiny, "tiny", {"tap.rest_before_reading_s": 0.0}))
     program = [tap for tap, _ in rested.program_readings]
@@ -82,10 +82,12 @@ def test_the_program_reads_the_bed_at_the_end_of_the_rest_when_it_is_still():
     for a, b in zip(rested.readings[:2], hurried.readings[:2], strict=True):
         assert (a.t_s, a.state.bed_height_m, a.state.kinetic_energy_j) == (b.t_s, b.state.bed_height_m,
                                                                            b.state.kinetic_energy_j)
-    # the first program reading (tap 2) after the rest: the bed has stopped moving. Measured: kinetic energy
-    # 3.2e-10 J after the 0.1 s rest against 5.6e-7 J at the end of the cycle (1700x less); asserted: 100x less, and
-    # below the pour's own "settled" threshold per grain (fill.settle, 1e-9 J here; measured 2.7e-12 J) -- margins
-    # of 17x and 370x, so an engine change that keeps the physics keeps the test green.
+    # the first program reading (tap 2) after the rest: the bed has stopped moving. Measured (2026-12-15, the
+    # generic and the x86-64-v3 build of the engine, which round differently and so give two realizations):
+    # kinetic energy 3.7e-11 / 1.6e-11 J after the 0.15 s rest against 4.7e-7 / 5.4e-7 J at the end of the cycle
+    # (>10000x less); asserted: 100x less, and below the pour's own "settled" threshold per grain (fill.settle,
+    # 1e-9 J here; measured 3e-13 J). After 0.1 s the two builds gave 7.5e-10 and 1.5e-8 J: a few grains still
+    # creep, which is why tiny.yaml rests 0.15 s.
     still, moving = rested.readings[2].state, hurried.readings[2].state
     assert still.kinetic_energy_j < 0.01 * moving.kinetic_energy_j
     assert still.kinetic_energy_j / still.particle_count < tiny.fill.settle.kinetic_energy_per_grain_j

@@ -19,6 +19,7 @@ pybind11::dict build_info() {
     info["OpenMP"] = std::to_string(_OPENMP);
 #endif
     info["compiler"] = __VERSION__;
+    info["march"] = VTAP_ENGINE_MARCH[0] != '\0' ? VTAP_ENGINE_MARCH : "generic";  // CMake option VTAP_ENGINE_ARCH
     info["pybind11"] = std::to_string(PYBIND11_VERSION_MAJOR) + "." + std::to_string(PYBIND11_VERSION_MINOR) + "." +
                        std::to_string(PYBIND11_VERSION_PATCH);
     return info;

@@ -343,8 +343,8 @@ Vec3 World::pair_history_m(std::uint32_t i, std::uint32_t j) const {
 // feature) order — whatever the number of blocks: results are bit-identical for any thread count. Grains numbered
 // along a space-filling curve (insertion.spatial_order) keep the pairs crossing blocks few.
 template <class Law>
-__attribute__((flatten)) bool World::compute_forces(double history_dt_s, std::string* failure, std::size_t* bad_particle,
-                                                    double* bad_value) {
+__attribute__((flatten)) bool World::compute_forces(double history_dt_s, bool record_pair_results, std::string* failure,
+                                                    std::size_t* bad_particle, double* bad_value) {
     Particles& P = particles_;
     const std::size_t n = P.size();
     const int threads = effective_threads();
@@ -365,22 +365,28 @@ __attribute__((flatten)) bool World::compute_forces(double history_dt_s, std::st
     double* force = P.force_n.data();
     double* torque = P.torque_nm.data();
 
-    // The load of candidate pair k if its grains touch (false if apart: the spring is forgotten).
-    auto pair_load = [&](std::size_t k, PairLoad& load) -> bool {
+    // The load of candidate pair k: kApart (the spring is forgotten), kTouching, or kOverloaded (touching with an
+    // overlap above max_overlap_ratio). Captures by value: the pointers are then known not to change under the
+    // stores, so they are not reloaded for every contact.
+    enum PairState { kApart = 0, kTouching, kOverloaded };
+    auto pair_load = [=](std::size_t k, PairLoad& load) -> PairState {
         const std::uint32_t i = pairs[k].i, j = pairs[k].j;
         const Vec3 d(x[3 * i] - x[3 * j], x[3 * i + 1] - x[3 * j + 1], x[3 * i + 2] - x[3 * j + 2]);
-        const double sum_r = r[i] + r[j];
+        const double r_i = r[i], r_j = r[j];
+        const double sum_r = r_i + r_j;
         const double d2 = d.squaredNorm();
         if (!(d2 < sum_r * sum_r)) {
-            overlap_out[k] = 0.0;
-            normal_force_out[k] = 0.0;
+            if (record_pair_results) {
+                overlap_out[k] = 0.0;
+                normal_force_out[k] = 0.0;
+            }
             history_out[k].setZero();
-            return false;
+            return kApart;
         }
         const double dist = std::sqrt(d2);
         const Vec3 normal = dist > 0.0 ? Vec3((1.0 / dist) * d) : Vec3(0.0, 0.0, 1.0);  // one division, not three
         const double overlap = sum_r - dist;
-        const double arm_i = r[i] - 0.5 * overlap, arm_j = r[j] - 0.5 * overlap;
+        const double arm_i = r_i - 0.5 * overlap, arm_j = r_j - 0.5 * overlap;
         const Vec3 wi(w[3 * i], w[3 * i + 1], w[3 * i + 2]), wj(w[3 * j], w[3 * j + 1], w[3 * j + 2]);
         ContactKinematics kin;
         kin.normal = normal;
@@ -391,7 +397,7 @@ __attribute__((flatten)) bool World::compute_forces(double history_dt_s, std::st
         // R* = r_i r_j / (r_i + r_j) and m* = m_i m_j / (m_i + m_j) from one division
         const double sum_m = m[i] + m[j];
         const double inv_sums = 1.0 / (sum_r * sum_m);
-        kin.r_eff_m = r[i] * r[j] * sum_m * inv_sums;
+        kin.r_eff_m = r_i * r_j * sum_m * inv_sums;
         kin.m_eff_kg = m[i] * m[j] * sum_r * inv_sums;
         kin.dt_s = history_dt_s;
         Vec3 hist = history_in[k];
@@ -401,12 +407,11 @@ __attribute__((flatten)) bool World::compute_forces(double history_dt_s, std::st
         load.force_on_i_n = f.force_on_i_n;
         load.torque_on_i_nm = -arm_i * lever_torque_dir + f.rolling_torque_on_i_nm;
         load.torque_on_j_nm = -arm_j * lever_torque_dir - f.rolling_torque_on_i_nm;
-        overlap_out[k] = overlap;
-        normal_force_out[k] = f.normal_force_n;
-        return true;
-    };
-    auto overloaded_pair = [&](std::size_t k) {
-        return overlap_out[k] > max_ratio * std::min(r[pairs[k].i], r[pairs[k].j]);
+        if (record_pair_results) {
+            overlap_out[k] = overlap;
+            normal_force_out[k] = f.normal_force_n;
+        }
+        return overlap > max_ratio * std::min(r_i, r_j) ? kOverloaded : kTouching;
     };
 
     // Grain i's wall contacts added to (f, t); their records appended to `records`. True if one overlaps too much.
@@ -478,13 +483,16 @@ __attribute__((flatten)) bool World::compute_forces(double history_dt_s, std::st
         const std::size_t g0 = n * block / blocks, g1 = n * (block + 1) / blocks;
         const bool slots_for_all = all_slots && blocks > 1;
         auto overload = [&](std::size_t k) {
-            if (overloaded_pair(k) && static_cast<std::uint32_t>(k) < first_bad_pair)
-                first_bad_pair = static_cast<std::uint32_t>(k);
+            if (static_cast<std::uint32_t>(k) < first_bad_pair) first_bad_pair = static_cast<std::uint32_t>(k);
         };
         // Phase 1: the pairs reaching into a later block (or all pairs); their loads wait in slots.
         if (blocks > 1) {
             for (std::size_t k = first_start_[g0]; k < first_start_[g1]; ++k)
-                if ((slots_for_all || pairs[k].j >= g1) && pair_load(k, loads[k])) overload(k);
+                if (slots_for_all || pairs[k].j >= g1) {
+                    const PairState state = pair_load(k, loads[k]);
+                    loads[k].touching = state != kApart;
+                    if (state == kOverloaded) overload(k);
+                }
         }
 #pragma omp barrier
         // Phase 2: every grain starts with gravity and the loads from earlier blocks (pairs (a, g), ascending a);
@@ -497,11 +505,12 @@ __attribute__((flatten)) bool World::compute_forces(double history_dt_s, std::st
                 for (std::uint32_t q = second_start_[g]; q < second_start_[g + 1]; ++q) {
                     const std::uint32_t k = second_pairs_[q];
                     if (!slots_for_all && pairs[k].i >= g0) break;
-                    if (overlap_out[k] > 0.0) {
+                    if (loads[k].touching) {
                         f -= loads[k].force_on_i_n;
                         t += loads[k].torque_on_j_nm;
                     }
                 }
+            #pragma GCC unroll 3
             for (int c = 0; c < 3; ++c) {
                 force[3 * g + c] = f[c];
                 torque[3 * g + c] = t[c];
@@ -511,32 +520,40 @@ __attribute__((flatten)) bool World::compute_forces(double history_dt_s, std::st
         mine.clear();
         std::vector<WallContact> buffer(max_wall_contacts);
         for (std::size_t i = g0; i < g1; ++i) {
-            for (std::size_t k = first_start_[i]; k < first_start_[i + 1]; ++k) {
+            // Grain i's sum stays in registers while its pairs are added (pairs (i, j) have j > i, so the
+            // scatter to j never touches it); same order of additions as through memory.
+            Vec3 f(force[3 * i], force[3 * i + 1], force[3 * i + 2]);
+            Vec3 t(torque[3 * i], torque[3 * i + 1], torque[3 * i + 2]);
+            const std::size_t k_end = first_start_[i + 1];
+            for (std::size_t k = first_start_[i]; k < k_end; ++k) {
                 const std::uint32_t j = pairs[k].j;
                 if (slots_for_all || j >= g1) {  // computed in phase 1
-                    if (overlap_out[k] > 0.0)
-                        for (int c = 0; c < 3; ++c) {
-                            force[3 * i + c] += loads[k].force_on_i_n[c];
-                            torque[3 * i + c] += loads[k].torque_on_i_nm[c];
-                        }
+                    if (loads[k].touching) {
+                        f += loads[k].force_on_i_n;
+                        t += loads[k].torque_on_i_nm;
+                    }
                     continue;
                 }
                 PairLoad load;
-                if (!pair_load(k, load)) continue;
-                for (int c = 0; c < 3; ++c) {
-                    force[3 * i + c] += load.force_on_i_n[c];
-                    force[3 * j + c] -= load.force_on_i_n[c];
-                    torque[3 * i + c] += load.torque_on_i_nm[c];
-                    torque[3 * j + c] += load.torque_on_j_nm[c];
-                }
-                overload(k);
+                const PairState state = pair_load(k, load);
+                if (state == kApart) continue;
+                f += load.force_on_i_n;
+                t += load.torque_on_i_nm;
+                double* __restrict force_j = force + 3 * j;  // written out: GCC -O2 keeps a loop here
+                double* __restrict torque_j = torque + 3 * j;
+                force_j[0] -= load.force_on_i_n[0];
+                force_j[1] -= load.force_on_i_n[1];
+                force_j[2] -= load.force_on_i_n[2];
+                torque_j[0] += load.torque_on_j_nm[0];
+                torque_j[1] += load.torque_on_j_nm[1];
+                torque_j[2] += load.torque_on_j_nm[2];
+                if (state == kOverloaded) overload(k);
             }
-            if (wall_candidate_start_[i] == wall_candidate_start_[i + 1]) continue;
-            Vec3 f(force[3 * i], force[3 * i + 1], force[3 * i + 2]);
-            Vec3 t(torque[3 * i], torque[3 * i + 1], torque[3 * i + 2]);
-            if (add_wall_contacts(static_cast<std::uint32_t>(i), f, t, mine, buffer.data()) &&
+            if (wall_candidate_start_[i] != wall_candidate_start_[i + 1] &&
+                add_wall_contacts(static_cast<std::uint32_t>(i), f, t, mine, buffer.data()) &&
                 i < first_bad_wall_grain)
                 first_bad_wall_grain = static_cast<std::uint32_t>(i);
+            #pragma GCC unroll 3
             for (int c = 0; c < 3; ++c) {
                 force[3 * i + c] = f[c];
                 torque[3 * i + c] = t[c];
@@ -555,13 +572,15 @@ __attribute__((flatten)) bool World::compute_forces(double history_dt_s, std::st
     wall_records_prev_.swap(wall_records_);
     wall_start_prev_.swap(wall_start_);
     history_.swap(history_next_);
-    results_valid_ = true;
+    results_valid_ = record_pair_results;
 
     if (first_bad_pair != kNoPair || first_bad_wall_grain != kNoPair) {
         // Report the pair overlap if any (lowest pair index), else the wall overlap (lowest grain index).
         if (first_bad_pair != kNoPair) {
             const auto& p = pairs_[first_bad_pair];
-            const double overlap = pair_overlap_m_[first_bad_pair];
+            // (recomputed as the kernel did: the per-pair results may not have been recorded this evaluation)
+            const Vec3 d(x[3 * p.i] - x[3 * p.j], x[3 * p.i + 1] - x[3 * p.j + 1], x[3 * p.i + 2] - x[3 * p.j + 2]);
+            const double overlap = r[p.i] + r[p.j] - std::sqrt(d.squaredNorm());
             const double ratio = overlap / std::min(r[p.i], r[p.j]);
             *bad_particle = p.i;
             *bad_value = ratio;
@@ -634,7 +653,7 @@ void World::run_steps(std::uint64_t n_steps) {
                               bad_x, time_s_, value);
         if (detector_.update(P.position_m.data(), P.radius_m.data(), n, trajectory_.offset_m(time_s_)))
             rebuild_pair_structures();
-        if (!compute_forces<Law>(0.0, &failure, &bad_particle, &bad_value))
+        if (!compute_forces<Law>(0.0, true, &failure, &bad_particle, &bad_value))
             throw BlowUpError(failure + " at t = " + fmt(time_s_) + " s (initial state)", bad_particle, time_s_,
                               bad_value);
         forces_valid_ = true;
@@ -688,6 +707,7 @@ void World::run_steps(std::uint64_t n_steps) {
             for (long long i = 0; i < count; ++i) {
                 const double a = half * inv_m[i];
                 const double b = half / inertia[i];
+                #pragma GCC unroll 3
                 for (int k = 0; k < 3; ++k) {
                     keep_x[3 * i + k] = x[3 * i + k];
                     keep_v[3 * i + k] = v[3 * i + k];
@@ -750,7 +770,7 @@ void World::run_steps(std::uint64_t n_steps) {
             pairs_replaced = true;
             rebuild_pair_structures();
         }
-        const bool forces_ok = compute_forces<Law>(dt, &failure, &bad_particle, &bad_value);
+        const bool forces_ok = compute_forces<Law>(dt, s + 1 == n_steps, &failure, &bad_particle, &bad_value);
         forces_computed = true;
         if (!forces_ok) fail(failure, bad_particle, bad_value);
 
@@ -768,6 +788,7 @@ void World::run_steps(std::uint64_t n_steps) {
                 const double a = half * inv_m[i];
                 const double b = half / inertia[i];
                 bool finite = true;
+                #pragma GCC unroll 3
                 for (int k = 0; k < 3; ++k) {
                     v[3 * i + k] += a * f[3 * i + k];
                     w[3 * i + k] += b * t[3 * i + k];

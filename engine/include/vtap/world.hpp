@@ -157,11 +157,14 @@ private:
         Vec3 force_on_i_n;
         Vec3 torque_on_i_nm;
         Vec3 torque_on_j_nm;
+        bool touching = false;  // set for the slots of pairs crossing thread blocks (the others are used at once)
     };
 
     template <class Law> void run_steps(std::uint64_t n);
-    template <class Law> bool compute_forces(double history_dt_s, std::string* failure, std::size_t* bad_particle,
-                                             double* bad_value);
+    // record_pair_results: also store each pair's overlap and normal force for contacts(); only the last evaluation
+    // of a step batch does (two fewer per-pair arrays streamed through memory on every other step).
+    template <class Law> bool compute_forces(double history_dt_s, bool record_pair_results, std::string* failure,
+                                             std::size_t* bad_particle, double* bad_value);
     void rebuild_pair_structures();  // after a detector build: merge histories, then build_pair_csr()
     void build_pair_csr();           // per-grain incident-pair lists of pairs_, fresh result slots
     double crossing_pair_fraction(int blocks) const;  // share of pairs (i, j) with j in a later block of grains
@@ -195,8 +198,8 @@ private:
     std::vector<CandidatePair> pairs_;
     std::vector<Vec3> history_;
     std::vector<Vec3> history_next_;
-    std::vector<double> pair_overlap_m_;       // per pair, of the last evaluation: > 0 touching, else 0
-    std::vector<double> pair_normal_force_n_;  // per pair, of the last evaluation
+    std::vector<double> pair_overlap_m_;       // per pair, of the last recording evaluation: > 0 touching, else 0
+    std::vector<double> pair_normal_force_n_;  // per pair, of the last recording evaluation
     std::vector<PairLoad> pair_loads_;         // per pair; used only when several threads share the evaluation
     std::vector<std::vector<WallContactRecord>> thread_wall_records_;  // per thread, reused between evaluations
     mutable int crossing_blocks_ = 0;          // block count crossing_fraction_ was counted for (0: not counted)

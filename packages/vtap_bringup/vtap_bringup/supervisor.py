@@ -5,6 +5,7 @@
 """
 from __future__ import annotations
 
+import ctypes
 import os
 import pathlib
 import signal
@@ -20,6 +21,26 @@ NODES: Dict[str, tuple] = {
     "recorder": ("vtap_recorder.recorder_node", "vtap_recorder.yaml"),
     "bridge": ("vtap_bridge.foxglove_bridge_node", "vtap_bridge.yaml"),
 }
+
+
+# Set in a supervised node's environment: the pid of the process that must outlive it (see die_with_supervisor).
+SUPERVISOR_PID_ENV = "VTAP_SUPERVISOR_PID"
+_PR_SET_PDEATHSIG = 1  # linux/prctl.h
+
+
+def die_with_supervisor() -> None:
+    """In a node started by NodeSet: have the kernel send this process SIGINT (a clean rclpy shutdown) when its
+    supervisor dies, so a supervisor that is killed (SIGKILL, a crash) leaves no node behind still serving its
+    topics and actions on the domain. Linux only; a no-op elsewhere or when not supervised.
+    The signal follows the *thread* that started the node, so NodeSet.start() belongs in the main thread."""
+    supervisor = os.environ.get(SUPERVISOR_PID_ENV)
+    if not supervisor or not sys.platform.startswith("linux"):
+        return
+    libc = ctypes.CDLL(None, use_errno=True)
+    if libc.prctl(_PR_SET_PDEATHSIG, int(signal.SIGINT), 0, 0, 0) != 0:
+        return  # not fatal: the supervisor still stops its nodes on a normal exit
+    if os.getppid() != int(supervisor):  # it died before the request took effect
+        os.kill(os.getpid(), signal.SIGINT)
 
 
 class NodeExited(RuntimeError):
@@ -72,7 +93,8 @@ class Supervised:
 
 
 class NodeSet:
-    """The node set as child processes (`vtap node <name>`), stopped (SIGINT, then SIGKILL) on exit."""
+    """The node set as child processes (`vtap node <name>`), stopped (SIGINT, then SIGKILL) on exit; they also
+    stop by themselves if this process dies without stopping them (die_with_supervisor)."""
 
     def __init__(self, names: Sequence[str] = ("sim", "tapper"), scenario: Optional[str] = None,
                  log_dir: Optional[pathlib.Path] = None,
@@ -85,6 +107,7 @@ class NodeSet:
 
     def start(self) -> "NodeSet":
         env = dict(os.environ)
+        env[SUPERVISOR_PID_ENV] = str(os.getpid())
         for name in self.names:
             params: Dict[str, object] = {}
             if name == "sim" and self.scenario:

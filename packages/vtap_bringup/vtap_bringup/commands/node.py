@@ -3,7 +3,7 @@ import argparse
 import importlib
 
 from vtap_bringup.commands import Command
-from vtap_bringup.supervisor import NODES, node_argv
+from vtap_bringup.supervisor import NODES, die_with_supervisor, node_argv
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -14,6 +14,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    die_with_supervisor()
     module = importlib.import_module(NODES[args.name][0])
     module.main(args=node_argv(args.name, args.ros_args))
     return 0
