@@ -89,6 +89,17 @@ def test_scenario_files_load_and_round_trip():
     assert all(p.hourglass.orifice_sweep is None for p in sweep)
 
 
+def test_validation_series_are_cached_by_scenario_content(tmp_path):
+    from vtap_hourglass.validation import series_directory
+
+    base = load_hourglass(tiny())
+    same = series_directory(tmp_path, "tiny", load_hourglass(tiny()), 3)
+    assert series_directory(tmp_path, "tiny", base, 3) == same
+    changed = load_hourglass(tiny(**{"duration_s: 1.0": "duration_s: 0.5"}))
+    assert series_directory(tmp_path, "tiny", changed, 3) != same  # an edited scenario runs again
+    assert series_directory(tmp_path, "tiny", base, 10) != same     # so does another seed count
+
+
 # ---- analysis units ----------------------------------------------------------------------------------------------
 
 def test_beverloo_fit_recovers_c_and_k_from_the_law_exactly():

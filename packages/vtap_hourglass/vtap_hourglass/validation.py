@@ -2,12 +2,14 @@
 
 Quick mode runs the scaled series (scenarios/hourglass/orifice_sweep.yaml, one seed; clogging.yaml, 3 seeds: about
 1-2 hours on 2 shared cores), full mode the bigger sweep (orifice_sweep_full.yaml) and 10 seeds of clogging. Each
-series runs once per engine version: its runs are kept under <run cache>/hourglass/<scenario>-<engine version>/ and
-analysed again from their files afterwards (as `vtap hourglass --reanalyse` does), so a second `vtap validate`
-takes seconds. The checks themselves are vtap_hourglass.checks (Beverloo C and k, steady flow, clogging).
+series runs once per scenario content and engine version: its runs are kept under <run cache>/hourglass/<scenario>-
+<hash of the scenario's normal form, engine version and seeds>/ and analysed again from their files afterwards (as
+`vtap hourglass --reanalyse` does), so a second `vtap validate` takes seconds. The checks themselves are
+vtap_hourglass.checks (Beverloo C and k, steady flow, clogging).
 """
 from __future__ import annotations
 
+import hashlib
 import math
 from pathlib import Path
 from typing import Dict, List, Sequence
@@ -21,14 +23,21 @@ SERIES = {QUICK: {"sweep": ("orifice_sweep", 1), "clogging": ("clogging", 3)},
           FULL: {"sweep": ("orifice_sweep_full", 1), "clogging": ("clogging", 10)}}
 
 
+def series_directory(cache_directory: Path, name: str, scenario, seeds: int) -> Path:
+    """Where a series' runs are kept: keyed by the scenario's normal form, the engine version and the seed count,
+    so a changed scenario file does not reuse the old file's runs."""
+    text = f"{scenario.to_yaml()}\nengine {engine_version()}\nseeds {seeds}"
+    return Path(cache_directory) / "hourglass" / f"{name}-{hashlib.sha256(text.encode()).hexdigest()[:16]}"
+
+
 def _series(ctx: Context, which: str) -> List[Dict]:
-    """The run summaries of one series, simulated once per engine version."""
+    """The run summaries of one series, simulated once per scenario content and engine version."""
     from vtap_hourglass.series import collect_run_summaries, run_series
     from vtap_scenario import load_hourglass
 
     name, seeds = SERIES[ctx.mode][which]
     scenario = load_hourglass(ctx.scenarios_dir / "hourglass" / f"{name}.yaml")
-    out = Path(ctx.cache.directory) / "hourglass" / f"{name}-{engine_version()}"
+    out = series_directory(ctx.cache.directory, name, scenario, seeds)
     done = collect_run_summaries(out)
     if ctx.cache.reuse and len(done) == len(scenario.sweep_points()) * seeds:
         return done
