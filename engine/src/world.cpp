@@ -277,12 +277,35 @@ void World::build_wall_candidates() {
     }
 }
 
+// Contiguous ascending grain ranges, one per thread, of about equal work: a grain's candidate pairs plus one for
+// the grain itself (gravity, the kicks). Splitting by grain count instead left the lower half of a settling tri-modal
+// bed with 61 % of the touching pairs. Any split gives the same results (see compute_forces); this one only
+// balances the threads. Recomputed after every pair-list change.
+const std::vector<std::size_t>& World::block_bounds(int blocks) const {
+    if (bounds_blocks_ != blocks) {
+        const std::size_t n = particles_.size();
+        block_bounds_.assign(static_cast<std::size_t>(blocks) + 1, n);
+        block_bounds_[0] = 0;
+        const bool have_pairs = first_start_.size() == n + 1;
+        const double total = (have_pairs ? static_cast<double>(first_start_[n]) : 0.0) + static_cast<double>(n);
+        std::size_t g = 0;
+        for (int b = 1; b < blocks; ++b) {
+            const double target = total * b / blocks;
+            while (g < n && (have_pairs ? static_cast<double>(first_start_[g]) : 0.0) + static_cast<double>(g) < target)
+                ++g;
+            block_bounds_[b] = g;
+        }
+        bounds_blocks_ = blocks;
+    }
+    return block_bounds_;
+}
+
 double World::crossing_pair_fraction(int blocks) const {
     if (crossing_blocks_ != blocks) {
-        const std::size_t n = particles_.size();
+        const std::vector<std::size_t>& bounds = block_bounds(blocks);
         std::size_t crossing = 0;
         for (int b = 0; b < blocks; ++b) {
-            const std::size_t g0 = n * b / blocks, g1 = n * (b + 1) / blocks;
+            const std::size_t g0 = bounds[b], g1 = bounds[b + 1];
             for (std::size_t k = first_start_[g0]; k < first_start_[g1]; ++k) crossing += pairs_[k].j >= g1;
         }
         crossing_fraction_ = pairs_.empty() ? 0.0 : static_cast<double>(crossing) / static_cast<double>(pairs_.size());
@@ -293,7 +316,8 @@ double World::crossing_pair_fraction(int blocks) const {
 
 void World::build_pair_csr() {
     const std::size_t n = particles_.size();
-    crossing_blocks_ = 0;  // the crossing fraction is recounted for the new pairs
+    crossing_blocks_ = 0;  // the crossing fraction and the block bounds are recounted for the new pairs
+    bounds_blocks_ = 0;
     history_next_.assign(pairs_.size(), Vec3::Zero());
     pair_overlap_m_.assign(pairs_.size(), 0.0);
     pair_normal_force_n_.assign(pairs_.size(), 0.0);
@@ -473,6 +497,7 @@ __attribute__((flatten)) bool World::compute_forces(double history_dt_s, bool re
     // Grains numbered at random (not along a curve) make most pairs cross blocks; then every pair goes through a
     // slot (phase 1 computes all of them in parallel), which is the faster schedule for such beds.
     const bool all_slots = threads > 1 && crossing_pair_fraction(threads) > kMaxCrossingPairFraction;
+    const std::vector<std::size_t>& bounds = block_bounds(threads);
     int blocks_used = 1;
 #pragma omp parallel num_threads(threads) reduction(min : first_bad_pair, first_bad_wall_grain)
     {
@@ -480,7 +505,10 @@ __attribute__((flatten)) bool World::compute_forces(double history_dt_s, bool re
         const int blocks = omp_get_num_threads();
         const int block = omp_get_thread_num();
         if (block == 0) blocks_used = blocks;
-        const std::size_t g0 = n * block / blocks, g1 = n * (block + 1) / blocks;
+        // (OpenMP may give fewer threads than asked for: then equal grain counts)
+        const bool balanced = blocks == threads;
+        const std::size_t g0 = balanced ? bounds[block] : n * block / blocks;
+        const std::size_t g1 = balanced ? bounds[block + 1] : n * (block + 1) / blocks;
         const bool slots_for_all = all_slots && blocks > 1;
         auto overload = [&](std::size_t k) {
             if (static_cast<std::uint32_t>(k) < first_bad_pair) first_bad_pair = static_cast<std::uint32_t>(k);

@@ -168,6 +168,7 @@ private:
     void rebuild_pair_structures();  // after a detector build: merge histories, then build_pair_csr()
     void build_pair_csr();           // per-grain incident-pair lists of pairs_, fresh result slots
     double crossing_pair_fraction(int blocks) const;  // share of pairs (i, j) with j in a later block of grains
+    const std::vector<std::size_t>& block_bounds(int blocks) const;  // grain ranges of the thread blocks
     void build_wall_candidates();    // per grain, the walls it can touch before the next rebuild
     void rebuild_pair_table();
     void invalidate_contacts();
@@ -204,6 +205,8 @@ private:
     std::vector<std::vector<WallContactRecord>> thread_wall_records_;  // per thread, reused between evaluations
     mutable int crossing_blocks_ = 0;          // block count crossing_fraction_ was counted for (0: not counted)
     mutable double crossing_fraction_ = 0.0;
+    mutable int bounds_blocks_ = 0;            // block count block_bounds_ was computed for (0: not computed)
+    mutable std::vector<std::size_t> block_bounds_;
     std::vector<std::uint32_t> first_start_;    // pairs with i as first index: [first_start_[i], first_start_[i+1])
     std::vector<std::uint32_t> second_start_;   // pairs with i as second index: second_pairs_[second_start_[i] ...]
     std::vector<std::uint32_t> second_pairs_;
