@@ -61,6 +61,9 @@ def test_registry_lists_the_checks_and_the_plugin_point():
         assert any("vtap_hourglass" in n for n in notes)
     table = next(c for c in checks if c.name == "table_3_1")
     assert not table.decides("quick") and table.decides("full")
+    some, some_notes = registry.checks_for("quick", ["flowability"])
+    assert [c.name for c in some] == ["flowability"]
+    assert any("not run this time" in n and "wall_effect" in n and "blends" in n for n in some_notes)
     with pytest.raises(ValueError, match="no_such_check"):
         registry.checks_for("quick", ["no_such_check"])
     with pytest.raises(ValueError, match="mode"):

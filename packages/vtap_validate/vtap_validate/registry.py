@@ -113,5 +113,8 @@ def checks_for(mode: str, only: Sequence[str] = ()) -> Tuple[List[Check], List[s
         unknown = [n for n in only if n not in known]
         if unknown:
             raise ValueError(f"--check {', '.join(unknown)}: allowed {', '.join(sorted(known))}")
+        left_out = [c.name for c in chosen if c.name not in only]
         chosen = [c for c in chosen if c.name in only]
+        if left_out:  # the page says so, so a partial regeneration is not read as the whole suite
+            notes = [*notes, f"not run this time (--check chose the others): {', '.join(left_out)}"]
     return chosen, notes
