@@ -50,7 +50,9 @@ def tester(tmp_path_factory):
     if proc.poll() is None:
         proc.send_signal(2)
         try:
-            proc.wait(timeout=20)
+            # the server stops gRPC (2 s grace) and then its nodes (each gets 10 s after SIGINT before SIGKILL); the
+            # rest is margin for a loaded machine (the log says how long each stage took)
+            proc.wait(timeout=45)
         except subprocess.TimeoutExpired:
             proc.kill()
             proc.wait()

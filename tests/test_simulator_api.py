@@ -84,14 +84,23 @@ def test_a_peer_pauses_steps_simulates_cancels_stops_and_resets(lab, run_peer):
 def test_stepping_and_resetting_are_refused_while_a_pour_or_a_tap_program_runs(lab):
     response = lab.load_scenario(path=str(TINY))
     assert response.accepted, response.message
-    box = {}
-    pour = threading.Thread(target=lambda: box.update(pour=lab.pour()))
-    pour.start()
-    time.sleep(1.0)
-    answer = call(lab, StepSimulation, "step_simulation", StepSimulation.Request(steps=5)).result
+    # the step request goes out from the pour's first feedback (so the pour is surely running: a fixed sleep raced
+    # the pour once the engine got faster), from a thread, since the feedback callback must return
+    during_pour = {}
+
+    def step_during_pour():
+        during_pour["step"] = call(lab, StepSimulation, "step_simulation", StepSimulation.Request(steps=5)).result
+
+    def on_pour_feedback(fb):
+        if not during_pour and fb.phase != "settled":
+            during_pour["thread"] = threading.Thread(target=step_during_pour)
+            during_pour["thread"].start()
+
+    status, _ = lab.pour(on_feedback=on_pour_feedback, timeout_s=120)
+    assert status == SUCCEEDED
+    during_pour["thread"].join(timeout=60)
+    answer = during_pour["step"]
     assert answer.result == INCORRECT_STATE and "pour is running" in answer.error_message
-    pour.join(timeout=120)
-    assert box["pour"][0] == SUCCEEDED
 
     seen = {}
 

@@ -133,10 +133,15 @@ def run(args: argparse.Namespace) -> int:
     except KeyboardInterrupt:
         pass
     finally:
+        # each stage is logged with its time, so a slow shutdown shows where it waited
+        started = time.monotonic()
         if server.running:
+            print("vtap sila: stopping the SiLA server", flush=True)
             server.stop(grace_period=2.0)
         if nodes is not None:
+            print(f"vtap sila: stopping the node set ({time.monotonic() - started:.1f} s)", flush=True)
             nodes.stop()
+        print(f"vtap sila: shut down in {time.monotonic() - started:.1f} s", flush=True)
     print("vtap sila: stopped", flush=True)
     return 0
 
