@@ -112,7 +112,10 @@ def run(args: argparse.Namespace) -> int:
 
     server = TesterServer(client_factory=connected_client)
     stopping = []
+    # SIGINT too, explicitly: in full test runs the server did not leave its loop on SIGINT within 45 s (no
+    # KeyboardInterrupt reached it; an inherited or replaced disposition is suspected), and a flag works regardless
     signal.signal(signal.SIGTERM, lambda *_: stopping.append(True))
+    signal.signal(signal.SIGINT, lambda *_: stopping.append(True))
     try:
         if args.cert is not None:
             server.start(args.address, args.port, private_key=pathlib.Path(args.key).read_bytes(),
