@@ -287,12 +287,14 @@ const std::vector<std::size_t>& World::block_bounds(int blocks) const {
         block_bounds_.assign(static_cast<std::size_t>(blocks) + 1, n);
         block_bounds_[0] = 0;
         const bool have_pairs = first_start_.size() == n + 1;
-        const double total = (have_pairs ? static_cast<double>(first_start_[n]) : 0.0) + static_cast<double>(n);
+        auto work_before = [&](std::size_t g) {  // of grains [0, g)
+            return (have_pairs ? static_cast<double>(first_start_[g]) : 0.0) + static_cast<double>(g);
+        };
+        const double total = work_before(n);
         std::size_t g = 0;
         for (int b = 1; b < blocks; ++b) {
             const double target = total * b / blocks;
-            while (g < n && (have_pairs ? static_cast<double>(first_start_[g]) : 0.0) + static_cast<double>(g) < target)
-                ++g;
+            while (g < n && work_before(g) < target) ++g;
             block_bounds_[b] = g;
         }
         bounds_blocks_ = blocks;
@@ -431,11 +433,12 @@ __attribute__((flatten)) bool World::compute_forces(double history_dt_s, bool re
         load.force_on_i_n = f.force_on_i_n;
         load.torque_on_i_nm = -arm_i * lever_torque_dir + f.rolling_torque_on_i_nm;
         load.torque_on_j_nm = -arm_j * lever_torque_dir - f.rolling_torque_on_i_nm;
-        if (record_pair_results) {
+        const bool overloaded = overlap > max_ratio * std::min(r_i, r_j);
+        if (record_pair_results || overloaded) {  // (the failure report reads an overloaded pair's overlap)
             overlap_out[k] = overlap;
             normal_force_out[k] = f.normal_force_n;
         }
-        return overlap > max_ratio * std::min(r_i, r_j) ? kOverloaded : kTouching;
+        return overloaded ? kOverloaded : kTouching;
     };
 
     // Grain i's wall contacts added to (f, t); their records appended to `records`. True if one overlaps too much.
@@ -606,9 +609,7 @@ __attribute__((flatten)) bool World::compute_forces(double history_dt_s, bool re
         // Report the pair overlap if any (lowest pair index), else the wall overlap (lowest grain index).
         if (first_bad_pair != kNoPair) {
             const auto& p = pairs_[first_bad_pair];
-            // (recomputed as the kernel did: the per-pair results may not have been recorded this evaluation)
-            const Vec3 d(x[3 * p.i] - x[3 * p.j], x[3 * p.i + 1] - x[3 * p.j + 1], x[3 * p.i + 2] - x[3 * p.j + 2]);
-            const double overlap = r[p.i] + r[p.j] - std::sqrt(d.squaredNorm());
+            const double overlap = pair_overlap_m_[first_bad_pair];
             const double ratio = overlap / std::min(r[p.i], r[p.j]);
             *bad_particle = p.i;
             *bad_value = ratio;

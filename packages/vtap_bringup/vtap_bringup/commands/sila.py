@@ -133,8 +133,6 @@ def run(args: argparse.Namespace) -> int:
     except (NodeExited, ClientError, RuntimeError) as exc:
         print(f"vtap sila: {exc}", file=sys.stderr, flush=True)
         return 1
-    except KeyboardInterrupt:
-        pass
     finally:
         # each stage is logged with its time, so a slow shutdown shows where it waited
         started = time.monotonic()
