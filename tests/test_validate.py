@@ -151,3 +151,37 @@ def test_the_hourglass_checks_plug_into_vtap_validate():
     outcome = validation._outcome([inside, outside, missing], [checks.C_RANGE, checks.K_RANGE, (0.0, 0.1)])
     assert [c.passed for c in outcome.comparisons] == [True, False, False]
     assert not outcome.passed
+
+
+def test_the_rested_tap_curve_reads_the_same_bed_at_log_spaced_counts():
+    from vtap_validate.checks.tap_runs import curve_schedule, curve_variant
+
+    assert curve_schedule(20, 40) == (1, 2, 3, 4, 6, 7, 9, 12, 15, 19, 24, 31, 40)
+    assert curve_schedule(20, 25)[-1] == 25            # the scenario's cap wins over twice the last reading
+    assert curve_schedule(3, 100) == (1, 2, 3, 4, 5, 6)  # fewer taps than readings: every count
+    full = curve_schedule(1250, 10000)
+    assert full[0] == 1 and full[-1] == 2500 and len(full) == 16
+    base = vtap_scenario.load_file(REPO / "scenarios" / "usp616_method2_scaled.yaml")
+    v = curve_variant(base)
+    assert v.name == "usp616_method2_scaled_curve"
+    assert v.tap.schedule == curve_schedule(20, 40) and v.tap.extension_taps == 0 and v.tap.max_taps == 40
+    # everything else (the bed, the drop, the rest before a reading) is the pharmacopoeia run's
+    assert v.fill == base.fill and v.psd == base.psd and v.container == base.container
+    assert (v.tap.amplitude_m, v.tap.frequency_hz, v.tap.rest_before_reading_s) == \
+        (base.tap.amplitude_m, base.tap.frequency_hz, base.tap.rest_before_reading_s)
+
+
+def test_the_rested_curve_is_the_poured_bed_and_the_programs_readings(tiny_run):
+    from vtap_validate.checks.tap_runs import curve, rested_curve
+
+    n, phi = rested_curve(tiny_run)
+    assert n.tolist() == [0] + tiny_run["report"]["reading_taps"]
+    all_n, all_phi = curve(tiny_run)
+    assert phi.tolist() == [all_phi[all_n.tolist().index(k)] for k in n]
+    # the program's volumes are the rested readings' (mass / apparent density)
+    volumes = tiny_run["report"]["reading_volumes_m3"]
+    assert phi[1:] == pytest.approx([phi[1] * volumes[0] / v for v in volumes], rel=1e-12)
+    broken = json.loads(json.dumps(tiny_run))
+    broken["report"]["reading_taps"] = [999]
+    with pytest.raises(ValueError, match="lacks the readings"):
+        rested_curve(broken)

@@ -1,11 +1,12 @@
 """Tapped beds of equal spheres approach random close packing (0.63-0.65) and never exceed it.
 
-Measured: the exact bulk packing fraction after every tap (away from the wall, floor and surface by 2 diameters:
-the bed's interior, the packing RCP refers to) of the tapped monodisperse runs: both USP methods and the paper's
-4 mm cases 3 and 4. Compared: no reading above 0.65 (a random packing of equal spheres cannot be denser without
-crystallising); the bed compacts (last reading above the poured one); and, for programs of at least 10 taps, the
-asymptote of the stretched exponential fitted to that curve lies in 0.63-0.65. Short (quick) programs pin the
-asymptote down poorly: the fit may miss the band, which is then reported, not hidden.
+Measured: the exact bulk packing fraction (away from the wall, floor and surface by 2 diameters: the bed's interior,
+the packing RCP refers to) of the tapped monodisperse runs: both USP methods' rested tap curves
+(vtap_validate.checks.tap_runs.curve_variant: read after a rest, the bed still) and the paper's 4 mm cases 3 and 4
+(read after every tap, at the end of its cycle). Compared: no reading above 0.65 (a random packing of equal spheres
+cannot be denser without crystallising); the bed compacts (last reading above the poured one); and, for programs of
+at least 10 taps, the asymptote of the stretched exponential fitted to that curve lies in 0.63-0.65. Short (quick)
+programs pin the asymptote down poorly: the fit may miss the band, which is then reported, not hidden.
 """
 from __future__ import annotations
 
@@ -14,7 +15,7 @@ import math
 from vtap_report.compaction_laws import fit_law
 from vtap_validate import correlations as corr
 from vtap_validate.checks import plotting
-from vtap_validate.checks.tap_runs import curve, run_named, usp_runs
+from vtap_validate.checks.tap_runs import curve, curve_runs, rested_curve, run_named
 from vtap_validate.comparison import at_least, at_most, compare, in_range
 from vtap_validate.registry import FULL, QUICK, Check, Context, Outcome
 
@@ -24,13 +25,12 @@ MONO_TABLE_CASES = (("table3_1_case3", "Table 3-1 case 3 (4 mm)"), ("table3_1_ca
 
 def run(ctx: Context) -> Outcome:
     outcome = Outcome()
-    runs = list(usp_runs(ctx).values())
-    runs += [(label, run_named(ctx, base)) for base, label in MONO_TABLE_CASES]
+    runs = [(label, rested_curve(rec, "bulk_packing_fraction")) for label, rec in curve_runs(ctx).values()]
+    runs += [(label, curve(run_named(ctx, base), "bulk_packing_fraction")) for base, label in MONO_TABLE_CASES]
     fig, ax = plotting.figure()
     ax.axhspan(corr.RCP_LOW, corr.RCP_HIGH, color="0.85", label="random close packing 0.63-0.65")
     rows = []
-    for label, rec in runs:
-        n, phi = curve(rec, "bulk_packing_fraction")
+    for label, (n, phi) in runs:
         fit = fit_law("stretched_exp", n, phi)
         asymptote = fit.values["rho_inf"] if fit.ok else math.nan
         err = fit.errors["rho_inf"] if fit.ok else math.nan
