@@ -22,7 +22,7 @@ unexport _ROS_WHEELS_BOOTSTRAP_COMPLETE
 
 INTERFACE_SOURCES := $(shell find msgs_config/vtap_interfaces -type f)
 SIM_INTERFACE_SOURCES := $(shell find msgs_config/simulation_interfaces -type f)
-ENGINE_SOURCES    := $(shell find engine/CMakeLists.txt engine/pyproject.toml engine/include engine/src engine/bindings \
+ENGINE_SOURCES    := $(shell find engine/CMakeLists.txt engine/pyproject.toml engine/cmake engine/include engine/src engine/bindings \
                        engine/python engine/tests/cpp engine/bench -type f -not -name '*.pyc' 2>/dev/null)
 PACKAGE_DIRS      := $(sort $(dir $(wildcard packages/*/setup.py)))
 PACKAGE_SOURCES   := $(shell find packages -type f -not -name '*.pyc' -not -path '*.egg-info*' -not -path '*/build/*')

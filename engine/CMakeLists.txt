@@ -83,8 +83,17 @@ target_compile_definitions(vtap_core PUBLIC VTAP_ENGINE_VERSION="${PROJECT_VERSI
 
 # ---- Python module ---------------------------------------------------------------------------------------------
 file(GLOB VTAP_BINDING_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/bindings/*.cpp")
-pybind11_add_module(_core MODULE ${VTAP_BINDING_SOURCES})
-target_include_directories(_core PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/bindings")
+# build_info()["source_digest"]: a hash of every engine source and the -march, recomputed whenever one changes.
+file(GLOB_RECURSE VTAP_DIGESTED_FILES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/*"
+     "${CMAKE_CURRENT_SOURCE_DIR}/include/*" "${CMAKE_CURRENT_SOURCE_DIR}/bindings/*")
+set(VTAP_DIGEST_HEADER "${CMAKE_CURRENT_BINARY_DIR}/generated/vtap_source_digest.hpp")
+add_custom_command(OUTPUT "${VTAP_DIGEST_HEADER}"
+                   COMMAND "${CMAKE_COMMAND}" "-DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}" "-DOUTPUT=${VTAP_DIGEST_HEADER}"
+                           "-DMARCH=${VTAP_ENGINE_MARCH}" -P "${CMAKE_CURRENT_SOURCE_DIR}/cmake/source_digest.cmake"
+                   DEPENDS ${VTAP_DIGESTED_FILES} "${CMAKE_CURRENT_SOURCE_DIR}/cmake/source_digest.cmake"
+                   COMMENT "vtap engine: source digest" VERBATIM)
+pybind11_add_module(_core MODULE ${VTAP_BINDING_SOURCES} "${VTAP_DIGEST_HEADER}")
+target_include_directories(_core PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/bindings" "${CMAKE_CURRENT_BINARY_DIR}/generated")
 target_link_libraries(_core PRIVATE vtap_core)
 install(TARGETS _core LIBRARY DESTINATION vtap_engine)
 

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "bindings.hpp"
+#include "vtap_source_digest.hpp"
 
 namespace {
 
@@ -20,6 +21,7 @@ pybind11::dict build_info() {
 #endif
     info["compiler"] = __VERSION__;
     info["march"] = VTAP_ENGINE_MARCH[0] != '\0' ? VTAP_ENGINE_MARCH : "generic";  // CMake option VTAP_ENGINE_ARCH
+    info["source_digest"] = VTAP_ENGINE_SOURCE_DIGEST;  // engine/cmake/source_digest.cmake
     info["pybind11"] = std::to_string(PYBIND11_VERSION_MAJOR) + "." + std::to_string(PYBIND11_VERSION_MINOR) + "." +
                        std::to_string(PYBIND11_VERSION_PATCH);
     return info;

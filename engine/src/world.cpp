@@ -652,6 +652,27 @@ std::size_t first_non_finite(const std::vector<double>& field, std::size_t n, in
 
 }  // namespace
 
+void World::restore_batch_start(const BatchStart& start, std::vector<CandidatePair>* start_pairs) {
+    Particles& P = particles_;
+    // Copied back into the same storage (not assigned or swapped): numpy views point at it.
+    std::copy(start.position_m.begin(), start.position_m.end(), P.position_m.begin());
+    std::copy(start.velocity_mps.begin(), start.velocity_mps.end(), P.velocity_mps.begin());
+    std::copy(start.angular_velocity_radps.begin(), start.angular_velocity_radps.end(),
+              P.angular_velocity_radps.begin());
+    std::copy(start.force_n.begin(), start.force_n.end(), P.force_n.begin());
+    std::copy(start.torque_nm.begin(), start.torque_nm.end(), P.torque_nm.begin());
+    if (start_pairs) pairs_.swap(*start_pairs);
+    history_ = start.history;
+    wall_records_ = start.wall_records;
+    wall_start_ = start.wall_start;
+    flux_planes_ = start.flux_planes;
+    time_s_ = start.time_s;
+    step_count_ = start.step_count;
+    build_pair_csr();        // (also: no per-pair results until the next evaluation)
+    detector_.invalidate();  // its reference state is a later step's; the next step rebuilds
+    forces_valid_ = true;    // the restored forces belong to the restored state
+}
+
 void World::step(std::uint64_t n) {
     if (n == 0) return;
     check_ready_to_step();
@@ -688,24 +709,19 @@ void World::run_steps(std::uint64_t n_steps) {
         forces_valid_ = true;
     }
 
-    // Last good state, restored if a step fails.
-    std::vector<double> saved_x, saved_v, saved_w, saved_f, saved_t;
-    std::vector<CandidatePair> saved_pairs;
-    std::vector<Vec3> saved_history;
+    // The batch's starting state. A failing step restores it and replays the good steps before the failure: the same
+    // code from the same state gives the same bits, and the detector's rebuild schedule does not enter the results
+    // (a pair out of contact carries no spring; World::load relies on the same). So the world ends at its last good
+    // step without a copy of the state on every step, which cost up to ~10 % of a settled 5e4-grain step.
+    const BatchStart start{P.position_m, P.velocity_mps, P.angular_velocity_radps, P.force_n, P.torque_nm,
+                           history_, wall_records_, wall_start_, flux_planes_, time_s_, step_count_};
+    std::vector<CandidatePair> start_pairs;  // pairs_ before the batch's first rebuild (rebuilds only)
+    bool pairs_replaced = false;
     std::vector<double> old_z;
     if (!flux_planes_.empty()) old_z.resize(n);
 
-    // (filled inside the first half kick, in parallel, instead of five serial copies per step)
-    saved_x.resize(3 * n);
-    saved_v.resize(3 * n);
-    saved_w.resize(3 * n);
-    saved_f.resize(3 * n);
-    saved_t.resize(3 * n);
-
     for (std::uint64_t s = 0; s < n_steps; ++s) {
-        bool forces_computed = false;
         const double saved_time = time_s_;
-        bool pairs_replaced = false;
 
         const Vec3 offset_before = trajectory_.offset_m(time_s_);
         if (!old_z.empty())
@@ -727,22 +743,12 @@ void World::run_steps(std::uint64_t n_steps) {
             const double* inv_m = P.inverse_mass_pkg.data();
             const double* inertia = P.moment_of_inertia_kgm2.data();
             const double* ref = track ? detector_.reference_xyz() : nullptr;
-            double* keep_x = saved_x.data();
-            double* keep_v = saved_v.data();
-            double* keep_w = saved_w.data();
-            double* keep_f = saved_f.data();
-            double* keep_t = saved_t.data();
 #pragma omp parallel for schedule(static) num_threads(threads) reduction(min : bad_x) reduction(max : worst2)
             for (long long i = 0; i < count; ++i) {
                 const double a = half * inv_m[i];
                 const double b = half / inertia[i];
                 #pragma GCC unroll 3
                 for (int k = 0; k < 3; ++k) {
-                    keep_x[3 * i + k] = x[3 * i + k];
-                    keep_v[3 * i + k] = v[3 * i + k];
-                    keep_w[3 * i + k] = w[3 * i + k];
-                    keep_f[3 * i + k] = f[3 * i + k];
-                    keep_t[3 * i + k] = t[3 * i + k];
                     v[3 * i + k] += a * f[3 * i + k];
                     w[3 * i + k] += b * t[3 * i + k];
                     x[3 * i + k] += dt * v[3 * i + k];
@@ -761,30 +767,11 @@ void World::run_steps(std::uint64_t n_steps) {
 
         auto fail = [&](const std::string& what, std::size_t particle, double value) {
             const double t_fail = time_s_;
-            // Copy back (not swap): numpy views point at the particle arrays' storage.
-            std::copy(saved_x.begin(), saved_x.end(), P.position_m.begin());
-            std::copy(saved_v.begin(), saved_v.end(), P.velocity_mps.begin());
-            std::copy(saved_w.begin(), saved_w.end(), P.angular_velocity_radps.begin());
-            std::copy(saved_f.begin(), saved_f.end(), P.force_n.begin());
-            std::copy(saved_t.begin(), saved_t.end(), P.torque_nm.begin());
-            time_s_ = saved_time;
-            if (forces_computed) {  // undo the evaluation's buffer swaps (see compute_forces)
-                history_.swap(history_next_);
-                wall_records_.swap(wall_records_prev_);
-                wall_start_.swap(wall_start_prev_);
-            }
-            if (pairs_replaced) {  // back to the pre-step pair list and its springs
-                pairs_.swap(saved_pairs);
-                history_.swap(saved_history);
-                build_pair_csr();
-            }
-            history_next_.assign(pairs_.size(), Vec3::Zero());
-            detector_.invalidate();  // its reference state is the failed step's
-            results_valid_ = false;  // the per-pair results are the failed step's
-            forces_valid_ = true;    // the restored forces belong to the restored state
-            throw BlowUpError(what + " at t = " + fmt(t_fail) + " s (step " + std::to_string(step_count_ + 1) +
-                                  "); state rolled back to t = " + fmt(saved_time) + " s",
-                              particle, t_fail, value);
+            const std::string where =
+                what + " at t = " + fmt(t_fail) + " s (step " + std::to_string(step_count_ + 1) + ")";
+            restore_batch_start(start, pairs_replaced ? &start_pairs : nullptr);
+            if (s > 0) run_steps<Law>(s);  // back to the last good step
+            throw BlowUpError(where + "; state rolled back to t = " + fmt(time_s_) + " s", particle, t_fail, value);
         };
 
         double value = 0.0;
@@ -794,14 +781,12 @@ void World::run_steps(std::uint64_t n_steps) {
         }
 
         if (detector_.update_with_displacement(worst2, P.position_m.data(), P.radius_m.data(), n, offset_after)) {
-            saved_pairs = pairs_;      // rare (rebuilds only): keep the pre-step list and springs for a rollback
-            saved_history = history_;
+            if (!pairs_replaced) start_pairs = pairs_;  // rare (rebuilds only): the batch's list, for a rollback
             pairs_replaced = true;
             rebuild_pair_structures();
         }
-        const bool forces_ok = compute_forces<Law>(dt, s + 1 == n_steps, &failure, &bad_particle, &bad_value);
-        forces_computed = true;
-        if (!forces_ok) fail(failure, bad_particle, bad_value);
+        if (!compute_forces<Law>(dt, s + 1 == n_steps, &failure, &bad_particle, &bad_value))
+            fail(failure, bad_particle, bad_value);
 
         // second half kick; the lowest grain with a non-finite velocity or spin is found on the way
         std::size_t bad_v = n;

@@ -160,7 +160,19 @@ private:
         bool touching = false;  // set for the slots of pairs crossing thread blocks (the others are used at once)
     };
 
+    struct BatchStart {  // what a step batch changes, as it was before the batch (see run_steps)
+        std::vector<double> position_m, velocity_mps, angular_velocity_radps, force_n, torque_nm;
+        std::vector<Vec3> history;
+        std::vector<WallContactRecord> wall_records;
+        std::vector<std::uint32_t> wall_start;
+        std::vector<FluxPlane> flux_planes;
+        double time_s;
+        std::uint64_t step_count;
+    };
+
     template <class Law> void run_steps(std::uint64_t n);
+    // Back to a batch's start; start_pairs: the pair list before the batch's first rebuild (nullptr if none).
+    void restore_batch_start(const BatchStart& start, std::vector<CandidatePair>* start_pairs);
     // record_pair_results: also store each pair's overlap and normal force for contacts(); only the last evaluation
     // of a step batch does (two fewer per-pair arrays streamed through memory on every other step).
     template <class Law> bool compute_forces(double history_dt_s, bool record_pair_results, std::string* failure,

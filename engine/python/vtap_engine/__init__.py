@@ -25,5 +25,13 @@ from ._core import (BlowUpError, __version__, build_info, hertz_damping_beta,  #
 from .world import World, SettleError  # noqa: E402
 from . import insertion, measure, psd  # noqa: E402
 
-__all__ = ["World", "BlowUpError", "SettleError", "build_info", "hertz_damping_beta", "hertz_effective_restitution",
-           "linear_damping_ratio", "insertion", "measure", "psd", "__version__"]
+
+def build_id() -> str:
+    """version+source digest (e.g. 0.1.0+3f2a...): names the code that computed a result; the version alone does
+    not change between releases."""
+    digest = build_info().get("source_digest", "")
+    return f"{__version__}+{digest}" if digest else str(__version__)
+
+
+__all__ = ["World", "BlowUpError", "SettleError", "build_id", "build_info", "hertz_damping_beta",
+           "hertz_effective_restitution", "linear_damping_ratio", "insertion", "measure", "psd", "__version__"]

@@ -18,7 +18,7 @@ import numpy.typing as npt
 
 __version__: str
 
-def build_info() -> dict[str, str]: ...  # versions of CGAL, Eigen, OpenMP, compiler, pybind11 it was built with; march
+def build_info() -> dict[str, str]: ...  # versions of CGAL, Eigen, OpenMP, compiler, pybind11; march; source_digest
 def hertz_damping_beta(restitution: float) -> float: ...  # Hertz-Mindlin dashpot beta for e (0 < e <= 1)
 def hertz_effective_restitution(damping_beta: float) -> float: ...
 def linear_damping_ratio(restitution: float) -> float: ...  # linear spring-dashpot zeta for e

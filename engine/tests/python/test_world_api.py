@@ -70,3 +70,10 @@ def test_settle_returns_time_and_raises_when_not_settled():
     with pytest.raises(ValueError, match="max_time_s"):
         w.settle(max_kinetic_energy_per_grain_j=1e-12, max_time_s=-1.0)
     assert "hertz_mindlin" in repr(w) and "n_particles=60" in repr(w)
+
+
+def test_build_id_names_the_code_by_a_digest_of_its_sources():
+    # the version stays 0.1.0 while the code changes; caches of results (vtap validate) key on the digest
+    digest = ve.build_info()["source_digest"]
+    assert len(digest) == 16 and int(digest, 16) >= 0
+    assert ve.build_id() == f"{ve.__version__}+{digest}"

@@ -132,6 +132,36 @@ def test_blow_up_raises_and_rolls_back():
     assert np.all(np.isfinite(w.positions)) and w.time_s > err.time_s
 
 
+def test_a_failed_step_leaves_the_world_bit_for_bit_at_its_last_good_step():
+    # The batch's start is kept and the good steps are replayed: the state must equal that of a world that only ever
+    # took those steps, and go on the same way. The dense bed, stirred and pressed by a 100 g gravity, trips the
+    # overlap guard (0.1 of the radius) some 270 steps into the batch, after several rebuilds.
+    def world():
+        w = dense_lattice_world()
+        w.step(50)
+        w.velocities[:] = np.random.default_rng(5).normal(0.0, 0.3, w.velocities.shape)
+        w.gravity_mps2 = (0.0, 0.0, -1000.0)
+        return w
+
+    failing = world()
+    rebuilds_before = failing.detector_stats()["rebuilds"]
+    with pytest.raises(ve.BlowUpError, match="max_overlap_ratio") as info:
+        failing.step(5000)
+    good = failing.step_count - 50
+    assert 100 < good < 5000 and failing.time_s < info.value.time_s
+    reference = world()
+    reference.step(good)
+    assert reference.detector_stats()["rebuilds"] - rebuilds_before >= 3  # the batch crossed rebuilds
+    assert_identical(state(reference), state(failing))
+    assert failing.contacts()["i"].size > 0  # the replay's last step recorded the per-pair results
+    for w in (failing, reference):  # let the bed relax, the same way in both
+        w.gravity_mps2 = (0.0, 0.0, -9.81)
+        w.max_overlap_ratio = 0.3
+    failing.step(100)
+    reference.step(100)
+    assert_identical(state(reference), state(failing))
+
+
 def test_non_finite_velocity_is_reported():
     w = ve.World(contact_model="hertz_mindlin", seed=1, threads=1)
     m = w.add_material(density_kgpm3=2500.0, youngs_modulus_pa=1e7, poisson_ratio=0.3, restitution=0.5,

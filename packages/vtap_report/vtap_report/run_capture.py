@@ -138,7 +138,7 @@ def provenance() -> Dict[str, Any]:
     try:
         import vtap_engine
 
-        engine = str(vtap_engine.__version__)
+        engine = vtap_engine.build_id()
     except Exception as exc:  # the report still says why
         engine = f"unknown ({exc})"
     return {"engine_version": engine, "host": platform.node(),

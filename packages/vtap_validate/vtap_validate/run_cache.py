@@ -20,9 +20,11 @@ REPO_SCENARIOS = "scenarios"
 
 
 def engine_version() -> str:
+    """The engine's version and source digest (version+digest): the version alone stays the same while the code
+    changes, and a cached run of other code is not a result of this one."""
     import vtap_engine
 
-    return str(vtap_engine.__version__)
+    return vtap_engine.build_id()
 
 
 def run_key(scenario: Scenario) -> str:
