@@ -1,6 +1,7 @@
 """The workflow as a user runs it: `vtap run` (a whole test through ROS, the report), `vtap up` (a supervised node
 set that reports a killed node), and the same tap curve whatever the machine's load."""
 import json
+import os
 import pathlib
 import re
 import signal
@@ -83,6 +84,31 @@ def test_vtap_up_reports_a_killed_node():
     finally:
         if proc.poll() is None:
             proc.send_signal(signal.SIGINT)
+            proc.wait(timeout=30)
+        proc.stdout.close()
+        proc.stderr.close()
+
+
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
+def test_vtap_up_stops_its_nodes_on_sigint_and_sigterm(sig):
+    proc = subprocess.Popen([str(VTAP), "up", "scenarios/tiny.yaml", "--no-record"], cwd=REPO,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        line = proc.stdout.readline()
+        pids = [int(p) for p in re.findall(r"\(pid (\d+)\)", line)]
+        assert len(pids) == 2, line
+        time.sleep(2.0)
+        assert proc.poll() is None, "vtap up ended before the signal"
+        proc.send_signal(sig)
+        proc.wait(timeout=60)
+        out = proc.stdout.read()
+        assert proc.returncode == 0 and "vtap up: stopped" in out, (proc.returncode, out, proc.stderr.read())
+        for pid in pids:  # the nodes were stopped and reaped, not left running
+            with pytest.raises(ProcessLookupError):
+                os.kill(pid, 0)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
             proc.wait(timeout=30)
         proc.stdout.close()
         proc.stderr.close()

@@ -11,6 +11,7 @@ import pathlib
 import signal
 import subprocess
 import sys
+import threading
 from dataclasses import dataclass
 from typing import Dict, List, Optional, Sequence
 
@@ -41,6 +42,19 @@ def die_with_supervisor() -> None:
         return  # not fatal: the supervisor still stops its nodes on a normal exit
     if os.getppid() != int(supervisor):  # it died before the request took effect
         os.kill(os.getpid(), signal.SIGINT)
+
+
+def stop_on_signals() -> threading.Event:
+    """An event set by SIGINT or SIGTERM, for a supervisor's watch loop (`while not stop.is_set()`). SIGINT is
+    caught explicitly rather than left to raise KeyboardInterrupt: in full test runs `vtap sila` never saw a
+    KeyboardInterrupt within 45 s of a SIGINT (an inherited or replaced disposition is suspected), and a flag works
+    whatever the loop is waiting in. Main thread only (Python's rule for signal handlers)."""
+    import threading
+
+    stop = threading.Event()
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(sig, lambda *_: stop.set())
+    return stop
 
 
 class NodeExited(RuntimeError):

@@ -14,7 +14,6 @@ from __future__ import annotations
 import argparse
 import ipaddress
 import pathlib
-import signal
 import sys
 import time
 
@@ -80,7 +79,7 @@ def _bind_problem(address: str, port: int) -> str:
 
 def run(args: argparse.Namespace) -> int:
     from vtap_bringup.experiment_client import ClientError, ExperimentClient
-    from vtap_bringup.supervisor import NodeExited, NodeSet
+    from vtap_bringup.supervisor import NodeExited, NodeSet, stop_on_signals
     from vtap_sila.tester_server import TesterServer
 
     problem = _check(args)
@@ -111,11 +110,7 @@ def run(args: argparse.Namespace) -> int:
         return client
 
     server = TesterServer(client_factory=connected_client)
-    stopping = []
-    # SIGINT too, explicitly: in full test runs the server did not leave its loop on SIGINT within 45 s (no
-    # KeyboardInterrupt reached it; an inherited or replaced disposition is suspected), and a flag works regardless
-    signal.signal(signal.SIGTERM, lambda *_: stopping.append(True))
-    signal.signal(signal.SIGINT, lambda *_: stopping.append(True))
+    stop = stop_on_signals()
     try:
         if args.cert is not None:
             server.start(args.address, args.port, private_key=pathlib.Path(args.key).read_bytes(),
@@ -126,7 +121,7 @@ def run(args: argparse.Namespace) -> int:
             mode = "plain text (insecure)"
         print(f"vtap sila: SiLA 2 server on {args.address}:{args.port}, {mode}, feature TappedDensityTester; "
               "Ctrl-C stops it", flush=True)
-        while not stopping:
+        while not stop.is_set():
             if nodes is not None:
                 nodes.check()
             time.sleep(0.2)
