@@ -81,8 +81,9 @@ class World:
 
     # ---- run ----
     def step(self, n: int = 1) -> None:
-        """Advance n steps of velocity Verlet (releases the GIL). Raises BlowUpError (state rolled back to the last
-        good step) or ValueError (dt not set / above the limit, no grains)."""
+        """Advance n steps of velocity Verlet (releases the GIL). Raises BlowUpError (the state is then that of the
+        last good step, bit for bit, with its contacts(): the batch's start is restored and the good steps replayed,
+        which costs up to n steps) or ValueError (dt not set / above the limit, no grains)."""
 
     # ---- state ----
     @property
