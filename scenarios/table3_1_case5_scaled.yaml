@@ -8,26 +8,24 @@
 # Scaled: the same sizes, mass ratio and 36 mm cylinder, but 1075 grains instead of 8597 (an eighth). Pour only:
 # tap.schedule is empty.
 #
-# Material: glass-like spheres (2500 kg/m^3, restitution 0.5, friction 0.5) with Young's modulus softened to 5e6 Pa
-# for a usable time step (as scenarios/tiny.yaml). The engine stops a run whose overlap exceeds 10 % of the smaller
-# radius; vtap validate records the largest overlap of the settled bed (1.0-2.4 % in the scaled runs,
-# docs/validation.md).
+# Material: glass-like spheres (2500 kg/m^3, restitution 0.5, friction 0.5) with Young's modulus softened to 5e8 Pa,
+# a hundred times stiffer than the other scaled scenarios' 5e6 Pa. Why, measured: with 5e6 Pa and with 5e7 Pa the
+# engine stopped the scaled pour 17 ms and 28 ms in (BlowUpError: a 1 mm grain pinched by a 7 mm one overlapped it by
+# more than the guard, 10 % of its radius). Hertz says as much: a 7 mm grain (0.45 g) landing at 0.3 m/s on a 1 mm one
+# held by the floor compresses it by (15 m* v^2 / (16 E* sqrt(R*)))^(2/5) = 85 um = 17 % of its radius at 5e7 Pa,
+# and 7 % at 5e8 Pa (the overlap scales as E^(-2/5)). At 5e8 Pa the scaled pour settles, with 0.17 % as its largest
+# overlap; the time step is 10x smaller than at 5e6 Pa.
 #
-# Known limit, measured: with this softened material the engine stops the scaled pour 17 ms in (BlowUpError: a 7 mm
-# grain on a 1 mm one overlaps it by more than the guard, 10 % of the smaller radius; with the guard raised to 30 %
-# it still stopped at 49 ms). A 1 mm grain pinned under a 7 mm one needs a much stiffer material, at a much smaller
-# time step; vtap validate reports the failed run.
-#
-# What to expect: the pour stops within 20 ms (BlowUpError, see above); vtap validate records the failed run in the
-# Table 3-1 comparison. The paper reports 65.25 %.
+# What to expect: 3-4 minutes here (2 threads, 2026-12-15: settled after 0.56 s of sim time, bulk packing 0.6395;
+# docs/validation.md). The paper reports 65.25 % for its 8597 grains.
 name: table3_1_case5_scaled
 description: >-
   Table 3-1 case 5 (scaled): 1/4/7 mm spheres (mass 10:20:70) poured into a 36 mm cylinder, no taps; paper: 65.25 %.
 seed: 35
 materials:
-  glass_soft:          # glass density and friction; E softened to 5e6 Pa (see the header)
+  glass_soft:          # glass density and friction; E softened to 5e8 Pa (see the header)
     density_kgpm3: 2500.0
-    youngs_modulus_pa: 5.0e+6
+    youngs_modulus_pa: 5.0e+8
     poisson_ratio: 0.3
     restitution: 0.5
     friction: 0.5
