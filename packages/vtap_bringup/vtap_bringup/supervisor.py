@@ -49,8 +49,6 @@ def stop_on_signals() -> threading.Event:
     caught explicitly rather than left to raise KeyboardInterrupt: in full test runs `vtap sila` never saw a
     KeyboardInterrupt within 45 s of a SIGINT (an inherited or replaced disposition is suspected), and a flag works
     whatever the loop is waiting in. Main thread only (Python's rule for signal handlers)."""
-    import threading
-
     stop = threading.Event()
     for sig in (signal.SIGINT, signal.SIGTERM):
         signal.signal(sig, lambda *_: stop.set())
