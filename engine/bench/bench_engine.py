@@ -145,25 +145,15 @@ def stacked_bed(kind: str, n: int, unit_path: Path, threads: int = 1):
     return w
 
 
-def renumber_bed(kind: str, path: Path) -> None:
-    """Rewrite a cached bed with its grains numbered along a Morton curve (insertion.spatial_order), as vtap's
-    insertion numbers them now; beds poured before that have random numbering, which makes two threads take the
-    all-slots schedule. The tangential springs are dropped (a new World is made): the bed relaxes within the
-    warm-up steps, and every code then starts from the renumbered state."""
-    import numpy as np
+def renumber_bed(path: Path) -> None:
+    """Rewrite a cached bed with its grains numbered along a Morton curve (World.sort_spatially), as vtap's
+    insertion numbers them; beds poured before that, or mixed by a long pour, have touching grains far apart in
+    memory (the 1e5 mono bed: median |i - j| 31 108), which slows the step and makes two threads take the
+    all-slots schedule. The whole state moves with the grains (springs included): the bed stays settled."""
     import vtap_engine as ve
-    from vtap_engine import insertion
 
-    old = ve.World.load(str(path))
-    order = insertion.spatial_order(np.array(old.positions))
-    radius, _ = bed_geometry(kind, old.n_particles)
-    w, m = empty_bed(kind, radius, threads=1)
-    w.add_spheres(np.array(old.positions)[order], np.array(old.radii)[order], material=m,
-                  velocities_mps=np.array(old.velocities)[order])
-    np.asarray(w.angular_velocities)[:] = np.array(old.angular_velocities)[order]
-    w.max_overlap_ratio = old.max_overlap_ratio
-    w.rebuild_fraction = old.rebuild_fraction
-    w.dt_s = old.dt_s
+    w = ve.World.load(str(path))
+    w.sort_spatially()
     w.save(str(path))
     print(f"  renumbered {path.name} along a Morton curve", flush=True)
 
@@ -322,7 +312,7 @@ def main() -> None:
                 print(f"pouring {kind} bed of {n} grains (cached at {path}) ...", flush=True)
                 pour(kind, n, path, budget, args.pour_threads, args.save_every_s)
             if args.renumber:
-                renumber_bed(kind, path)
+                renumber_bed(path)
             meta = json.loads(meta_path.read_text())
             if args.pour_only:
                 continue

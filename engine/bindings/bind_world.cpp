@@ -304,6 +304,22 @@ void bind_world(py::module_& m) {
             },
             py::arg("z_edges_m"), py::arg("radius_m"), py::arg("axis_x_m") = 0.0, py::arg("axis_y_m") = 0.0)
         .def(
+            "reorder",
+            [](World& w, py::object order) {
+                auto a = py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>::ensure(order);
+                if (!a || a.ndim() != 1) throw std::invalid_argument("order must be a 1-D array of grain indices");
+                std::vector<std::uint32_t> o(static_cast<std::size_t>(a.shape(0)));
+                for (std::size_t k = 0; k < o.size(); ++k) {
+                    const std::int64_t v = a.data()[k];
+                    if (v < 0 || v >= static_cast<std::int64_t>(w.n_particles()))
+                        throw std::invalid_argument("order[" + std::to_string(k) + "] = " + std::to_string(v) +
+                                                    " is out of range; allowed: a permutation of 0 .. n_particles - 1");
+                    o[k] = static_cast<std::uint32_t>(v);
+                }
+                w.reorder(o);
+            },
+            py::arg("order"))
+        .def(
             "pair_history_m",
             [](const World& w, std::uint32_t i, std::uint32_t j) { return from_vec3(w.pair_history_m(i, j)); },
             py::arg("i"), py::arg("j"))

@@ -98,6 +98,13 @@ public:
                  double axis_x_m = 0.0, double axis_y_m = 0.0);
     void set_container_trajectory(std::vector<double> t_s, std::vector<double> z_m, std::vector<double> vz_mps);
     int add_flux_plane(double z_m);
+    // Renumbers the grains: new grain k is old grain order[k] (order: a permutation of 0 .. N-1). All per-grain and
+    // per-contact state moves with its grain (the springs of grain and wall contacts, the last forces, contacts()),
+    // so stepping on continues the same trajectory up to rounding: each grain then sums its contacts in the new
+    // order. For locality: numbered along a space-filling curve, touching grains lie close in memory and few pairs
+    // cross the threads' blocks (World.sort_spatially() in Python). Throws std::invalid_argument, changing nothing,
+    // if order is not a permutation.
+    void reorder(const std::vector<std::uint32_t>& order);
 
     // ---- parameters ----
     ContactModel contact_model() const { return model_; }

@@ -65,6 +65,10 @@ class World:
         """Net number of grains that crossed the plane downwards (down +1, up -1)."""
     def flux_mass_kg(self, plane: int = 0) -> float:
         """Net mass (kg) that crossed the plane downwards."""
+    def reorder(self, order: npt.ArrayLike) -> None:
+        """Renumber the grains: new grain k is old grain order[k] (a permutation of 0 .. n_particles - 1). Springs,
+        forces and contacts() move with their grains; stepping on continues the same trajectory up to rounding.
+        Views from positions etc. stay valid and show the new order. ValueError if order is not a permutation."""
 
     # ---- parameters ----
     @property

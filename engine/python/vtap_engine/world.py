@@ -99,6 +99,15 @@ class World(_core.World):
                     f"not settled after {self.time_s - start:.6g} s (max_time_s = {max_time_s}): kinetic energy per "
                     f"grain {per_grain:.3e} J, threshold {max_kinetic_energy_per_grain_j:.3e} J")
 
+    def sort_spatially(self) -> np.ndarray:
+        """Renumber the grains along a space-filling curve (insertion.spatial_order of the current positions) and
+        return the order: new grain k is old grain order[k]. insert_psd numbers new grains so; a pour mixes them,
+        and a bed whose touching grains lie far apart in memory steps slower (cache misses) and scales worse on
+        several threads (pairs crossing the threads' blocks). The state moves with the grains (see reorder)."""
+        order = _insertion.spatial_order(np.asarray(self.positions))
+        self.reorder(order)
+        return order
+
     def __repr__(self) -> str:
         return (f"<vtap_engine.World {self.contact_model} n_particles={self.n_particles} walls={self.n_walls} "
                 f"t={self.time_s:.6g} s dt={self.dt_s:.3g} s>")

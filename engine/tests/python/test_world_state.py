@@ -247,3 +247,113 @@ def test_numpy_views_share_memory_and_keep_the_world_alive():
     assert w.velocities[0, 0] == 1.5
     del w
     assert pos[1, 0] == 0.01  # the view holds a reference to the world
+
+
+# ---- renumbering (World.reorder / sort_spatially) ----
+
+def stepped_lattice(threads=1, steps=300):
+    w = dense_lattice_world(threads=threads)
+    w.step(steps)  # touching pairs with springs, grains on the walls with theirs
+    return w
+
+
+def test_reorder_moves_every_grain_and_contact_state_with_its_grain():
+    w, r = stepped_lattice(), stepped_lattice()
+    order = np.random.default_rng(5).permutation(w.n_particles)
+    new_index = np.argsort(order)
+    r.reorder(order)
+    for field in ("positions", "velocities", "angular_velocities", "forces", "radii", "masses", "species",
+                  "materials"):
+        assert np.array_equal(getattr(r, field), getattr(w, field)[order]), field
+    a, b = w.contacts(), r.contacts()
+    assert len(a["i"]) == len(b["i"]) > 1000
+    old = {(min(new_index[i], new_index[j]), max(new_index[i], new_index[j])): (o, f)
+           for i, j, o, f in zip(a["i"], a["j"], a["overlap_m"], a["normal_force_n"], strict=True)}
+    assert {(int(i), int(j)): (o, f)
+            for i, j, o, f in zip(b["i"], b["j"], b["overlap_m"], b["normal_force_n"], strict=True)} == old
+    swapped = 0
+    # the spring is kept in the frame of the lower index: a swap flips its sign
+    for i, j in zip(a["i"], a["j"], strict=True):
+        sign = 1.0 if new_index[i] < new_index[j] else -1.0
+        swapped += sign < 0
+        assert np.array_equal(r.pair_history_m(int(new_index[i]), int(new_index[j])),
+                              sign * np.array(w.pair_history_m(int(i), int(j))))
+    assert 0 < swapped < len(a["i"])
+    wa, wb = w.wall_contacts(), r.wall_contacts()
+    assert len(wa["particle"]) > 50
+    key = np.argsort(new_index[wa["particle"]], kind="stable")  # each grain keeps its walls' order
+    assert np.array_equal(wb["particle"], new_index[wa["particle"]][key])
+    for k in ("wall", "feature", "overlap_m", "normal_force_n"):
+        assert np.array_equal(wb[k], wa[k][key]), k
+
+
+def test_reordered_world_steps_on_along_the_same_trajectory():
+    # Reversing the numbering swaps the ends of every pair. After 20 steps the two worlds differ only by rounding
+    # (the grains' sums run in another order): measured 6e-17 m/s and 8e-13 rad/s; with the springs not carried
+    # (or their sign not flipped) the same comparison gives 5e-4 m/s after ONE step and 0.016 m/s, 36 rad/s after
+    # 20. The bounds sit 4 orders of magnitude above the rounding and 8 below a lost spring.
+    w, r = stepped_lattice(), stepped_lattice()
+    order = w.n_particles - 1 - np.arange(w.n_particles)
+    r.reorder(order)
+    w.step(20)
+    r.step(20)
+    assert np.abs(r.positions - w.positions[order]).max() < 1e-12
+    assert np.abs(r.velocities - w.velocities[order]).max() < 1e-12
+    assert np.abs(r.angular_velocities - w.angular_velocities[order]).max() < 1e-9
+    assert r.flux_count() == w.flux_count() and r.time_s == w.time_s
+
+
+def test_reorder_and_back_is_bit_identical_and_any_thread_count_agrees(tmp_path):
+    w, r = stepped_lattice(), stepped_lattice(threads=2)
+    order = np.random.default_rng(6).permutation(w.n_particles)
+    view = r.positions  # a view taken before stays valid and follows the new numbering
+    r.reorder(order)
+    assert np.array_equal(view, w.positions[order])
+    r.reorder(np.argsort(order))
+    w.step(200)
+    r.step(200)
+    assert_identical(state(w), state(r))
+    # a reordered world checkpoints and continues bit for bit, on any thread count
+    r.reorder(order)
+    r.save(str(tmp_path / "reordered.vtap"))
+    loaded = ve.World.load(str(tmp_path / "reordered.vtap"))
+    loaded.threads = 1
+    r.step(100)
+    loaded.step(100)
+    assert_identical(state(r), state(loaded))
+
+
+@pytest.mark.parametrize("order, message", [
+    (lambda n: np.arange(n - 1), "length"),
+    (lambda n: np.r_[np.arange(n - 1), 0], "repeats"),
+    (lambda n: np.r_[np.arange(n - 1), n], "out of range"),
+    (lambda n: np.r_[np.arange(n - 1), -1], "out of range"),
+    (lambda n: np.zeros((n, 2), dtype=int), "1-D"),
+])
+def test_reorder_refuses_a_non_permutation_and_changes_nothing(order, message):
+    w, ref = stepped_lattice(steps=50), stepped_lattice(steps=50)
+    with pytest.raises(ValueError, match=message) as err:
+        w.reorder(order(w.n_particles))
+    assert "order" in str(err.value)
+    assert_identical(state(w), state(ref))
+    w.step(50)
+    ref.step(50)
+    assert_identical(state(w), state(ref))
+
+
+def test_sort_spatially_numbers_neighbours_close_together():
+    w = dense_lattice_world(n_side=10, shuffled=True)
+    w.step(50)
+    before = w.positions.copy()
+
+    def median_gap(world):
+        c = world.contacts()
+        return float(np.median(np.abs(c["i"].astype(np.int64) - c["j"])))
+
+    shuffled_gap = median_gap(w)
+    order = w.sort_spatially()
+    assert np.array_equal(np.sort(order), np.arange(w.n_particles))
+    assert np.array_equal(w.positions, before[order])
+    # 1000 grains numbered at random: touching pairs lie ~n/3 apart (median |i - j|, measured 292); along the Morton
+    # curve mostly within a few places (measured 6; the lattice's own row-by-row numbering gives 10)
+    assert shuffled_gap > 200 and median_gap(w) < 20
