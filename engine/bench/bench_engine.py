@@ -6,8 +6,9 @@ Beds (Hertz-Mindlin with history, e = 0.5, mu = 0.5, E = 5e6 Pa (trimodal 2e7), 
   mono     2 mm grains; 1e4 grains in a 36 mm cylinder (the peers' P1), 1e5 in a 100 mm one (the paper's case 1);
            2e4-5e4 in the 36 mm cylinder are stacked copies of the settled 1e4 bed, settled again (P1 at 5e4)
   trimodal 35:5:1 diameters (21 / 3 / 0.6 mm) at 70:20:10 by mass (~98.5 % fines by count: 1e4 grains hold one
-           coarse grain, 1e5 hold 13); the cylinder is sized so the bed is about one cylinder diameter tall;
-           multiples of 1e4 are stacked copies of the 1e4 bed in its cylinder (P2 at 3e4)
+           coarse grain); the cylinder (28 mm) is sized so the 1e4 bed is about one cylinder diameter tall;
+           multiples of 1e4 are stacked copies of the 1e4 bed in its cylinder (P2 at 3e4; 1e5: ten layers,
+           ~0.22 m tall), settled again
 --quick: only the 1e4 beds and fewer steps. Beds are poured once and cached (checkpoints) under build/bench-cache/;
 pouring is the slow part (the trimodal bed's step, ~0.9 us, is set by the 0.6 mm fines). A pour saves its checkpoint
 every --save-every-s of wall time, so an interrupted pour goes on with --resume.
@@ -48,7 +49,7 @@ ENGINE_DEFAULT_REBUILD_FRACTION = 0.1
 # tall and its top would land at ~3 m/s, far past the overlap guard at E = 5e6 Pa. Such beds are built instead as
 # copies of the 1e4 bed stacked 0.5 mm apart and settled again (each copy drops by about a grain diameter):
 # mono 2e4-5e4 in the 36 mm cylinder, trimodal multiples of 1e4 in the 1e4 bed's cylinder (P2 at 3e4: three
-# 1e4 layers, each with its coarse grain at the bottom, as the stratified 1e4 pour left it).
+# 1e4 layers, each with its coarse grain at the bottom, as the 1e4 pour left it).
 STACK_UNIT_GRAINS = 10_000
 STACKED_MONO_MAX_GRAINS = 50_000
 STACK_GAP_M = 0.5e-3
@@ -92,40 +93,59 @@ def empty_bed(kind: str, radius: float, threads: int):
 
 
 def new_bed(kind: str, n: int, threads: int = 1):
-    """The unpoured bed: n grains placed without overlap in a loose column in the cylinder, at rest (seeded)."""
-    import numpy as np
+    """The unpoured bed: n grains placed without overlap in a loose column in the cylinder (seeded)."""
     from vtap_engine import insertion
 
     radius, spec = bed_geometry(kind, n)
     w, m = empty_bed(kind, radius, threads)
-    diameters = spec.sample_diameters_m(count=n, seed=3)
-    radii = 0.5 * diameters
+    radii = 0.5 * spec.sample_diameters_m(count=n, seed=3)
     if kind == "trimodal":
-        # Size classes in stacked bands, biggest lowest: a 21 mm grain (43 000 fines' mass) landing on a bed of
-        # soft fines squeezes them past half their radius; landing on the base it deforms by ~5 %. The fines
-        # rain in around the big grains afterwards. (The bed is stratified, coarse at the bottom: it is a bed
-        # for measuring cost, not a model of a mixed pour.)
-        radii = np.sort(radii)[::-1]
-        bands = [radii[np.isclose(radii, r)] for r in np.unique(radii)[::-1]]
+        place_trimodal(w, m, radii, radius)
     else:
-        bands = [radii]
-    z0, parts = 0.0, []
-    for k, band in enumerate(bands):
-        height = insertion.region_height_for(band, radius, packing_fraction=INSERTION_PACKING_FRACTION)
-        xyz = insertion.place_without_overlap(band, insertion.CylinderRegion(radius, z0, z0 + height), seed=4 + k)
-        parts.append(xyz[insertion.spatial_order(xyz)])  # equal radii within a band: only positions need ordering
-        z0 += height
-    w.add_spheres(np.concatenate(parts), radii, material=m)
-    w.dt_s = w.critical_dt_s()
+        height = insertion.region_height_for(radii, radius, packing_fraction=INSERTION_PACKING_FRACTION)
+        xyz = insertion.place_without_overlap(radii, insertion.CylinderRegion(radius, 0.0, height), seed=4)
+        w.add_spheres(xyz[insertion.spatial_order(xyz)], radii, material=m)
+        w.dt_s = w.critical_dt_s()
     # The top of a 1e5-grain column falls ~0.1 m and lands at ~1.4 m/s: at E = 5e6 Pa a 2 mm grain then
     # overlaps ~0.12 r for a moment (the 1e5 pour stopped at the default 0.1 r guard at t = 0.13 s); mono pours
     # set 0.2 below (MONO_POUR_MAX_OVERLAP_RATIO, tied to their rebuild budget).
     if kind == "trimodal":
-        # A 21 mm grain landing on a 0.6 mm fine can squeeze it past the default guard (0.1 r) for a moment
-        # (m* ~ the fine's mass, but the big grain keeps pushing). The benchmark is about cost; the largest
-        # overlap of the settled bed is reported with it.
+        # A 3 mm grain landing on 0.6 mm fines can squeeze one past the default guard (0.1 r) for a moment. The
+        # benchmark is about cost; the largest overlap of the settled bed is reported with it.
         w.max_overlap_ratio = 0.5
     return w
+
+
+def place_trimodal(w, material: int, radii, cylinder_radius_m: float) -> None:
+    """The coarse grains first, poured alone onto the base (a 21 mm grain, 43 000 fines' mass, landing on soft
+    fines would squeeze them past half their radius); then the medium and fine grains placed around and above
+    them from the base up, so that they fill the space under the coarse grains' overhang where they lie. (Rained
+    in from above, the fines trickled into that cavity along the wall for more than 0.5 s of simulated time: the
+    first bed of this kind never settled.) Numbered along a Morton curve at the end."""
+    import numpy as np
+    from vtap_engine import insertion
+
+    coarse = radii == radii.max()
+    big, rest = radii[coarse], radii[~coarse]
+    band = insertion.region_height_for(big, cylinder_radius_m, packing_fraction=INSERTION_PACKING_FRACTION)
+    w.add_spheres(insertion.place_without_overlap(big, insertion.CylinderRegion(cylinder_radius_m, 0.0, band),
+                                                  seed=4), big, material=material)
+    w.dt_s = w.critical_dt_s()
+    w.settle(max_kinetic_energy_per_grain_j=0.5 * float(w.masses.mean()) * 1e-3**2, max_time_s=5.0)
+    centres, big_r = np.array(w.positions), np.array(w.radii)
+    # the rest in a column from the base; those that would overlap a coarse grain go to a band on top
+    height = insertion.region_height_for(rest, cylinder_radius_m, packing_fraction=INSERTION_PACKING_FRACTION)
+    xyz = insertion.place_without_overlap(rest, insertion.CylinderRegion(cylinder_radius_m, 0.0, height), seed=5)
+    gaps = np.linalg.norm(xyz[:, None, :] - centres[None, :, :], axis=2) - big_r[None, :] - rest[:, None]
+    inside = (gaps < 0.0).any(axis=1)
+    top = max(float(np.max(xyz[~inside, 2] + rest[~inside])), float(np.max(centres[:, 2] + big_r)))
+    again = rest[inside]
+    extra = insertion.region_height_for(again, cylinder_radius_m, packing_fraction=INSERTION_PACKING_FRACTION)
+    xyz[inside] = insertion.place_without_overlap(
+        again, insertion.CylinderRegion(cylinder_radius_m, top, top + extra), seed=6)
+    w.add_spheres(xyz, rest, material=material)
+    w.sort_spatially()
+    w.dt_s = w.critical_dt_s()
 
 
 def stacked_bed(kind: str, n: int, unit_path: Path, threads: int = 1):

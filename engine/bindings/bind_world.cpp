@@ -335,6 +335,8 @@ void bind_world(py::module_& m) {
                  d["hidden_last_build"] = s.hidden_last_build;
                  d["hidden_total"] = s.hidden_total;
                  d["steps_since_rebuild"] = s.steps_since_rebuild;
+                 d["wide_builds"] = s.wide_builds;
+                 d["displacement_budget_m"] = w.detector().displacement_budget_m();
                  return d;
              })
         .def("_draw_seed", [](World& w) { return w.rng().next_u64(); },

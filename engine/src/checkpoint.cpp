@@ -197,6 +197,7 @@ std::unique_ptr<World> CheckpointAccess::load(const std::string& path) {
     DetectorPolicy policy;
     policy.rebuild_fraction = in.get<double>();
     w->detector_.set_policy(policy);
+    w->detector_.set_overlap_guard(w->max_overlap_ratio_);
 
     const auto n_materials = in.get<std::uint64_t>();
     if (n_materials > (1u << 20)) in.corrupt("material count");

@@ -58,6 +58,11 @@ std::vector<CandidatePair> dedupe_keys(const std::vector<std::uint64_t>& keys, s
 
 }  // namespace
 
+double equal_sphere_budget_fraction(double max_overlap_ratio) {
+    if (!(max_overlap_ratio > 0.0)) return 0.0;  // no guard: no bound on d_min
+    return std::max(0.0, 0.98 * 0.5 * (std::sqrt(2.0) * (2.0 - max_overlap_ratio) - 2.0));
+}
+
 void DetectorPolicy::validate() const {
     if (!(rebuild_fraction > 0.0 && rebuild_fraction <= 0.5))
         throw std::invalid_argument("rebuild_fraction = " + std::to_string(rebuild_fraction) +
@@ -112,9 +117,22 @@ bool ContactDetector::update_with_displacement(double worst_displacement_sq, con
 void ContactDetector::rebuild(const double* xyz, const double* radii, std::size_t n, const Vec3& translation) {
     if (n > std::numeric_limits<std::uint32_t>::max())
         throw std::invalid_argument("n_particles = " + std::to_string(n) + " exceeds the detector limit 2^32-1");
-    double r_min = std::numeric_limits<double>::infinity();
-    for (std::size_t i = 0; i < n; ++i) r_min = std::min(r_min, radii[i]);
-    budget_m_ = n ? policy_.rebuild_fraction * r_min : 0.0;
+    double r_min = std::numeric_limits<double>::infinity(), r_max = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+        r_min = std::min(r_min, radii[i]);
+        r_max = std::max(r_max, radii[i]);
+    }
+    double fraction = policy_.rebuild_fraction;
+    const double wide = r_max == r_min ? equal_sphere_budget_fraction(overlap_guard_) : 0.0;
+    if (wide > fraction) {
+        // the last interval as it would have been at the base budget (displacements grow about linearly in time)
+        const bool timed = valid_ && stats_.rebuilds > 0 && budget_fraction_ > 0.0;
+        const double base_steps = double(stats_.steps_since_rebuild + 1) * fraction / budget_fraction_;
+        if (timed ? base_steps < kWideBudgetBelowSteps : budget_fraction_ > fraction) fraction = wide;
+    }
+    if (fraction > policy_.rebuild_fraction) ++stats_.wide_builds;
+    budget_fraction_ = fraction;
+    budget_m_ = n ? fraction * r_min : 0.0;
     const double limit = 2.0 * budget_m_;  // keep pairs that could close this gap before the next build
 
     // ---- build ----

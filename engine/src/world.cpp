@@ -51,6 +51,7 @@ World::World(ContactModel model, const Vec3& gravity_mps2, std::uint64_t seed, i
     if (!finite3(gravity_mps2)) bad("gravity_mps2", fmt3(gravity_mps2), "finite components");
     set_threads(threads);
     wall_start_.assign(1, 0);
+    detector_.set_overlap_guard(max_overlap_ratio_);
 }
 
 void World::set_threads(int threads) {
@@ -73,6 +74,7 @@ void World::set_max_impact_speed_mps(double v) {
 void World::set_max_overlap_ratio(double r) {
     if (!(std::isfinite(r) && r > 0.0)) bad("max_overlap_ratio", fmt(r), "finite, > 0 (fraction of the smaller radius)");
     max_overlap_ratio_ = r;
+    detector_.set_overlap_guard(r);  // the equal-sphere budget's bound depends on it (contact_detector.hpp)
 }
 
 int World::add_material(const Material& material) {

@@ -30,6 +30,17 @@
 // performance-facts.md). The margin is empirical for mixed sizes: the oracle test (tests/cpp/test_contact_detector_oracle.cpp)
 // checks it against an independent search on a dense polydisperse bed at every step. Also rebuild when grains are
 // added or removed (the caller calls invalidate(), and a changed count forces a build).
+//
+// Equal spheres get a wider budget when it pays, and it is provably safe: for equal weights the triangulation is the
+// Delaunay one, and a pair closer than sqrt(2) x (the smallest centre distance d_min) is always a Delaunay edge (a
+// third centre inside the ball on its diameter would be closer than d_min to one of the two). The world's overlap
+// guard g (max_overlap_ratio) keeps d_min >= (2 - g) r at every build (the closest pair is a Delaunay edge, so a
+// deeper overlap is seen and stops the step). A pair that can touch before the next build was closer than
+// 2 r + 2 b at the build, an edge if 2 r + 2 b <= sqrt(2) (2 - g) r: b <= (sqrt(2) (2 - g) - 2) r / 2, 0.343 r for
+// g = 0.1 (equal_sphere_budget_fraction keeps 2 % of it as margin). A wider budget keeps more candidates (a settled
+// 2 mm bed: 5.3 instead of 3.6 pairs per grain), which costs every step, so it is taken only while rebuilds come
+// often: when the last interval, scaled to the base budget, was shorter than kWideBudgetBelowSteps steps. The
+// schedule never changes results (a candidate out of contact adds nothing), only the cost.
 #pragma once
 
 #include <cstddef>
@@ -47,6 +58,13 @@ struct CandidatePair {
     bool operator<(const CandidatePair& o) const { return i < o.i || (i == o.i && j < o.j); }
 };
 
+// Largest displacement budget / r that is provably safe for equal spheres under an overlap guard of
+// max_overlap_ratio (see above); 0 when the guard is too loose for any (g >= 2 - sqrt(2)).
+double equal_sphere_budget_fraction(double max_overlap_ratio);
+// A build costs ~40-80 steps of a settled bed (performance.md); the wider list ~8 % more per step: it pays when the
+// base budget would rebuild more often than every ~9 build-costs of steps.
+inline constexpr double kWideBudgetBelowSteps = 500.0;
+
 struct DetectorPolicy {
     // displacement budget = rebuild_fraction × smallest radius (see the header comment for why 0.1).
     double rebuild_fraction = 0.1;
@@ -61,6 +79,7 @@ struct DetectorStats {
     std::size_t candidates = 0;         // pairs in the current list
     std::size_t hidden_last_build = 0;  // grains that were not vertices of the last triangulation
     std::size_t hidden_total = 0;       // summed over all builds
+    std::uint64_t wide_builds = 0;      // builds that took the equal-sphere budget (see above)
     double candidates_per_grain(std::size_t n) const { return n ? double(candidates) / double(n) : 0.0; }
 };
 
@@ -76,6 +95,10 @@ public:
 
     // Forces the next update() to rebuild (grains added / removed, radii changed, state loaded).
     void invalidate() { valid_ = false; }
+
+    // The world's overlap guard (max_overlap_ratio), which the equal-sphere budget relies on; 0 (the default of a
+    // detector used on its own) never widens the budget.
+    void set_overlap_guard(double max_overlap_ratio) { overlap_guard_ = max_overlap_ratio; }
 
     // Call once per step with the current centres; common_translation_m is the container's total displacement
     // (any frame: only its change since the last build is used). Rebuilds when the policy says so.
@@ -107,6 +130,8 @@ private:
     std::vector<double> reference_xyz_;  // centres at the last build
     Vec3 reference_translation_ = Vec3::Zero();
     double budget_m_ = 0.0;
+    double budget_fraction_ = 0.0;  // budget_m_ / r of the last build
+    double overlap_guard_ = 0.0;
     std::vector<CandidatePair> pairs_;
     std::vector<std::uint32_t> hidden_;
     DetectorStats stats_;

@@ -81,7 +81,8 @@ class World:
     max_impact_speed_mps: float  # impact speed the Hertz time-step limit is evaluated at (default 1 m/s)
     max_overlap_ratio: float     # blow-up threshold: overlap / smaller radius (default 0.1)
     threads: int                 # 0 = all cores
-    rebuild_fraction: float      # detector displacement budget / smallest radius (default 0.1)
+    rebuild_fraction: float      # detector displacement budget / smallest radius (default 0.1; equal spheres may
+                                 # get a wider one, see contact_detector.hpp)
 
     # ---- run ----
     def step(self, n: int = 1) -> None:
@@ -139,7 +140,8 @@ class World:
         """Tangential spring of the pair (zero when the pair is not in contact)."""
     def detector_stats(self) -> dict[str, float | int]:
         """rebuilds, build_s, extract_s (totals), candidates, candidates_per_grain, hidden_last_build,
-        hidden_total, steps_since_rebuild."""
+        hidden_total, steps_since_rebuild, wide_builds (builds that took the wider, provably safe budget of equal
+        spheres), displacement_budget_m (of the last build)."""
     def _draw_seed(self) -> int: ...
 
     # ---- checkpoint ----

@@ -115,19 +115,18 @@ std::vector<double> place_in_cylinder(const std::vector<double>& radii, double c
     return xyz;
 }
 
-}  // namespace
+struct OracleRun {
+    std::size_t checked_steps = 0, max_contacts = 0;
+    vtap::DetectorStats stats;
+};
 
-TEST(ContactDetectorOracle, DensePolydisperseBedEveryStepMatchesCellList) {
+// Pours the grains (placed loosely in the cylinder) under gravity, then one tap (the container rises 1 mm and comes
+// back at 0.2 m/s), comparing the engine's touching pairs with the oracle's after every step.
+OracleRun pour_and_tap_checked(const std::vector<double>& radii, double cyl_radius, double column_height_m,
+                               double pour_time_s, vtap::Rng& rng, const char* label) {
     const auto wall_clock0 = std::chrono::steady_clock::now();
-    const std::size_t n = 2000;
-    const double cyl_radius = 0.025;
-    vtap::Rng rng(12345);
-    std::vector<double> radii(n);
-    for (auto& r : radii) r = 0.5 * rng.uniform(0.001, 0.005);  // diameters 1–5 mm: size ratio 5:1
-    std::sort(radii.begin(), radii.end(), std::greater<double>());
-    // Loose random packing (solid fraction ~0.38) that collapses to ~0.6 under gravity.
-    const std::vector<double> xyz = place_in_cylinder(radii, cyl_radius, 0.0, 0.052, rng);
-
+    const std::size_t n = radii.size();
+    const std::vector<double> xyz = place_in_cylinder(radii, cyl_radius, 0.0, column_height_m, rng);
     // One thread: this test is about detection (thread invariance is tested elsewhere), and the CI machine is shared.
     vtap::World world(vtap::ContactModel::hertz_mindlin, vtap::Vec3(0, 0, -9.81), 7, 1);
     // e = 0.7 keeps the step large (the stable limit needs more steps per contact for stronger damping).
@@ -138,9 +137,8 @@ TEST(ContactDetectorOracle, DensePolydisperseBedEveryStepMatchesCellList) {
     world.set_dt_s(world.critical_dt_s());
     const double dt = world.dt_s();
 
-    // Pour, then one tap: the container rises 1 mm and comes back at 0.2 m/s.
-    const std::size_t pour_steps = static_cast<std::size_t>(0.065 / dt);
-    std::size_t checked_steps = 0, total_contacts = 0, max_contacts = 0;
+    OracleRun run;
+    std::size_t total_contacts = 0;
     auto run_checked = [&](std::size_t steps) {
         for (std::size_t s = 0; s < steps; ++s) {
             world.step(1);
@@ -152,33 +150,64 @@ TEST(ContactDetectorOracle, DensePolydisperseBedEveryStepMatchesCellList) {
                                     std::back_inserter(missed));
                 std::set_difference(engine.begin(), engine.end(), oracle.begin(), oracle.end(),
                                     std::back_inserter(spurious));
-                FAIL() << "step " << world.step_count() << ": " << missed.size() << " missed, " << spurious.size()
-                       << " spurious contacts (of " << oracle.size() << ")"
-                       << (missed.empty() ? "" : "; first missed " + std::to_string(missed[0].first) + "-" +
-                                                     std::to_string(missed[0].second));
+                ADD_FAILURE() << label << ", step " << world.step_count() << ": " << missed.size() << " missed, "
+                              << spurious.size() << " spurious contacts (of " << oracle.size() << ")"
+                              << (missed.empty() ? "" : "; first missed " + std::to_string(missed[0].first) + "-" +
+                                                            std::to_string(missed[0].second));
+                return false;
             }
-            ++checked_steps;
+            ++run.checked_steps;
             total_contacts += oracle.size();
-            max_contacts = std::max(max_contacts, oracle.size());
+            run.max_contacts = std::max(run.max_contacts, oracle.size());
         }
+        return true;
     };
-    run_checked(pour_steps);
-    const double t0 = world.time_s();
-    world.set_container_trajectory({t0, t0 + 0.01, t0 + 0.015, t0 + 0.0151}, {0.0, 0.001, 0.0, 0.0},
-                                   {0.0, 0.0, -0.2, 0.0});
-    run_checked(static_cast<std::size_t>(0.02 / dt));
-
-    const auto& stats = world.detector().stats();
+    if (run_checked(static_cast<std::size_t>(pour_time_s / dt))) {
+        const double t0 = world.time_s();
+        world.set_container_trajectory({t0, t0 + 0.01, t0 + 0.015, t0 + 0.0151}, {0.0, 0.001, 0.0, 0.0},
+                                       {0.0, 0.0, -0.2, 0.0});
+        run_checked(static_cast<std::size_t>(0.02 / dt));
+    }
+    run.stats = world.detector().stats();
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_clock0).count();
-    std::printf("oracle: %zu grains, %zu steps checked, mean %.0f / max %zu touching pairs, %llu rebuilds, "
-                "%.2f candidates per grain, %zu hidden (total), dt %.3g s, %.1f s\n",
-                n, checked_steps, double(total_contacts) / double(checked_steps), max_contacts,
-                static_cast<unsigned long long>(stats.rebuilds), stats.candidates_per_grain(n), stats.hidden_total,
-                dt, seconds);
+    std::printf("oracle (%s): %zu grains, %zu steps checked, mean %.0f / max %zu touching pairs, %llu rebuilds "
+                "(%llu with the equal-sphere budget), %.2f candidates per grain, %zu hidden (total), dt %.3g s, "
+                "%.1f s\n",
+                label, n, run.checked_steps, double(total_contacts) / double(std::max<std::size_t>(run.checked_steps, 1)),
+                run.max_contacts, static_cast<unsigned long long>(run.stats.rebuilds),
+                static_cast<unsigned long long>(run.stats.wide_builds), run.stats.candidates_per_grain(n),
+                run.stats.hidden_total, dt, seconds);
+    return run;
+}
+
+}  // namespace
+
+TEST(ContactDetectorOracle, DensePolydisperseBedEveryStepMatchesCellList) {
+    const std::size_t n = 2000;
+    vtap::Rng rng(12345);
+    std::vector<double> radii(n);
+    for (auto& r : radii) r = 0.5 * rng.uniform(0.001, 0.005);  // diameters 1–5 mm: size ratio 5:1
+    std::sort(radii.begin(), radii.end(), std::greater<double>());
+    // Loose random packing (solid fraction ~0.38) that collapses to ~0.6 under gravity.
+    const OracleRun run = pour_and_tap_checked(radii, 0.025, 0.052, 0.065, rng, "polydisperse 1-5 mm");
     // The test must exercise what it claims: a dense bed (many contacts) and many rebuilds with stale steps between.
-    EXPECT_GT(max_contacts, 3 * n / 2) << "the bed never became dense (coordination number > 3)";
-    EXPECT_GT(stats.rebuilds, 20u);
-    EXPECT_LT(stats.rebuilds, checked_steps / 3) << "rebuilt nearly every step: the stale list was never tested";
+    EXPECT_GT(run.max_contacts, 3 * n / 2) << "the bed never became dense (coordination number > 3)";
+    EXPECT_GT(run.stats.rebuilds, 20u);
+    EXPECT_LT(run.stats.rebuilds, run.checked_steps / 3) << "rebuilt nearly every step: the stale list was never tested";
+    EXPECT_EQ(run.stats.wide_builds, 0u) << "mixed sizes must keep the base budget";
+}
+
+// Equal spheres: while the pour rebuilds often, the detector takes the wider budget whose safety is proven (not
+// measured) in contact_detector.hpp; the oracle checks the proof's consequence at every step, with grains landing
+// at up to ~1 m/s and the overlap guard's full margin in play.
+TEST(ContactDetectorOracle, EqualSpheresWithTheWideBudgetEveryStepMatchCellList) {
+    const std::size_t n = 2000;
+    vtap::Rng rng(2024);
+    const std::vector<double> radii(n, 1.25e-3);
+    const OracleRun run = pour_and_tap_checked(radii, 0.02, 0.09, 0.12, rng, "equal 2.5 mm");
+    EXPECT_GT(run.max_contacts, 3 * n / 2) << "the bed never became dense (coordination number > 3)";
+    EXPECT_GT(run.stats.wide_builds, 10u) << "the wide budget was never used";
+    EXPECT_LT(run.stats.rebuilds, run.checked_steps / 10) << "rebuilt nearly every step: the stale list was never tested";
 }
 
 // A hidden vertex (a weighted point with an empty power cell, not a vertex of the triangulation) made on purpose.

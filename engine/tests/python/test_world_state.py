@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 import vtap_engine as ve
+from vtap_engine import insertion
 
 R = 1e-3
 
@@ -357,3 +358,37 @@ def test_sort_spatially_numbers_neighbours_close_together():
     # 1000 grains numbered at random: touching pairs lie ~n/3 apart (median |i - j|, measured 292); along the Morton
     # curve mostly within a few places (measured 6; the lattice's own row-by-row numbering gives 10)
     assert shuffled_gap > 200 and median_gap(w) < 20
+
+
+# ---- the equal-sphere displacement budget (contact_detector.hpp) ----
+
+def equal_sphere_pour(max_overlap_ratio):
+    w = ve.World(contact_model="hertz_mindlin", gravity_mps2=(0, 0, -9.81), seed=2, threads=1)
+    m = w.add_material(density_kgpm3=2500.0, youngs_modulus_pa=1e7, poisson_ratio=0.3, restitution=0.5,
+                       friction=0.5)
+    w.add_cylinder(radius_m=0.012, z_bottom_m=0.0, height_m=0.2, closed_bottom=True, material=m)
+    radii = np.full(600, 1e-3)
+    w.add_spheres(insertion.place_without_overlap(radii, insertion.CylinderRegion(0.012, 0.0, 0.04), seed=1), radii,
+                  material=m)
+    w.add_flux_plane(z_m=0.01)
+    w.max_overlap_ratio = max_overlap_ratio
+    w.dt_s = w.critical_dt_s()
+    return w
+
+
+def test_the_wide_budget_of_equal_spheres_rebuilds_less_and_changes_no_bit():
+    # The guard 0.6 leaves no provable equal-sphere budget (it needs g < 2 - sqrt(2)): the base budget 0.1 r. The
+    # pour never overlaps 0.1 r, so the two worlds compute the same physics; a candidate out of contact adds
+    # nothing, so they must agree bit for bit while the guarded one rebuilds far less often.
+    # 0.1 s: the column lands and packs (measured: Z = 3.1, 101 rebuilds against 334, 99 of them wide)
+    wide, base = equal_sphere_pour(0.1), equal_sphere_pour(0.6)
+    steps = int(0.1 / wide.dt_s)
+    wide.step(steps)
+    base.step(steps)
+    assert_identical(state(wide), state(base))
+    assert wide.coordination_number() > 2.5
+    sw, sb = wide.detector_stats(), base.detector_stats()
+    assert sb["wide_builds"] == 0 and sw["wide_builds"] > 0
+    assert sw["displacement_budget_m"] == pytest.approx(0.98 * 0.5 * (math.sqrt(2) * 1.9 - 2) * 1e-3)
+    assert sw["rebuilds"] < 0.5 * sb["rebuilds"], (sw["rebuilds"], sb["rebuilds"])  # 3.3x fewer measured
+    assert max(c for c in wide.contacts()["overlap_m"]) < 0.1e-3
