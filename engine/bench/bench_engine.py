@@ -179,7 +179,8 @@ def renumber_bed(path: Path) -> None:
 
 
 def pour(kind: str, n: int, path: Path, budget_s: float, threads: int, save_every_s: float) -> None:
-    """Pour (or, if a cached unsettled bed exists, keep settling it) for at most budget_s of wall time."""
+    """Pour (or, if a cached unsettled bed exists, keep settling it) for at most budget_s of wall time. Settled:
+    the translational kinetic energy per grain is below that of the mean grain at 1 mm/s."""
     import vtap_engine as ve
 
     radius, _ = bed_geometry(kind, n)
@@ -212,9 +213,10 @@ def pour(kind: str, n: int, path: Path, budget_s: float, threads: int, save_ever
 
     while time.time() - t0 < budget_s:
         w.step(2000)
-        ke_per_grain = w.kinetic_energy_j() / w.n_particles
+        ke_per_grain = translational_kinetic_energy_j(w) / w.n_particles
         if ke_per_grain < grain_ke:
             settled = True
+            w.sort_spatially()  # the pour mixed the insertion's numbering (see renumber_bed)
             break
         if time.time() - last_save > save_every_s:
             last_save = time.time()
@@ -227,6 +229,17 @@ def pour(kind: str, n: int, path: Path, budget_s: float, threads: int, save_ever
     save()
     print(f"  poured {kind} {n}: settled={settled} after {w.time_s:.3f} s simulated, {time.time() - t0:.0f} s wall",
           flush=True)
+
+
+def translational_kinetic_energy_j(w) -> float:
+    """The settle test's energy: translation only. Without rolling or twisting resistance (the peers' decks have
+    none) a fine spun up by its landing can keep spinning in place about its contact normals: at 0.97 s six fines of
+    the trimodal 1e4 bed spun at 400-1000 rad/s and held 87 % of its kinetic energy while every centre was at rest
+    (translational energy 0.28 x the threshold). A spin moves no centre and triggers no rebuild."""
+    import numpy as np
+
+    v = np.asarray(w.velocities)
+    return 0.5 * float(np.dot(np.asarray(w.masses), np.einsum("ij,ij->i", v, v)))
 
 
 def max_overlap_ratio(w) -> float:

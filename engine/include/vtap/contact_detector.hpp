@@ -39,7 +39,8 @@
 // 2 r + 2 b at the build, an edge if 2 r + 2 b <= sqrt(2) (2 - g) r: b <= (sqrt(2) (2 - g) - 2) r / 2, 0.343 r for
 // g = 0.1 (equal_sphere_budget_fraction keeps 2 % of it as margin). A wider budget keeps more candidates (a settled
 // 2 mm bed: 5.3 instead of 3.6 pairs per grain), which costs every step, so it is taken only while rebuilds come
-// often: when the last interval, scaled to the base budget, was shorter than kWideBudgetBelowSteps steps. The
+// often: when the last interval, scaled to the base budget (as if displacements grew linearly in time), was shorter
+// than kWideBudgetBelowSteps steps. The
 // schedule never changes results (a candidate out of contact adds nothing), only the cost.
 #pragma once
 
@@ -61,9 +62,10 @@ struct CandidatePair {
 // Largest displacement budget / r that is provably safe for equal spheres under an overlap guard of
 // max_overlap_ratio (see above); 0 when the guard is too loose for any (g >= 2 - sqrt(2)).
 double equal_sphere_budget_fraction(double max_overlap_ratio);
-// A build costs ~40-80 steps of a settled bed (performance.md); the wider list ~8 % more per step: it pays when the
-// base budget would rebuild more often than every ~9 build-costs of steps.
-inline constexpr double kWideBudgetBelowSteps = 500.0;
+// Measured (performance.md, session 8): a pour of 1e4 grains rebuilding every ~56 steps at the base budget ran at
+// 0.62x the time per step with the wide one (2.3x fewer builds); a settled 5e4 bed rebuilding every ~330 steps ran
+// 1.03x slower with it (its rattling grains wander diffusively: only 1.5x fewer builds, for 33 % more candidates).
+inline constexpr double kWideBudgetBelowSteps = 150.0;
 
 struct DetectorPolicy {
     // displacement budget = rebuild_fraction × smallest radius (see the header comment for why 0.1).
