@@ -306,7 +306,12 @@ void bind_world(py::module_& m) {
         .def(
             "reorder",
             [](World& w, py::object order) {
-                auto a = py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>::ensure(order);
+                const py::array raw = py::array::ensure(order);
+                if (!raw || (raw.size() > 0 && raw.dtype().kind() != 'i' && raw.dtype().kind() != 'u'))
+                    throw std::invalid_argument("order must be integer grain indices (got " +
+                                                (raw ? std::string(py::str(raw.dtype())) : std::string("no array")) +
+                                                "); allowed: a permutation of 0 .. n_particles - 1");
+                auto a = py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>::ensure(raw);
                 if (!a || a.ndim() != 1) throw std::invalid_argument("order must be a 1-D array of grain indices");
                 std::vector<std::uint32_t> o(static_cast<std::size_t>(a.shape(0)));
                 for (std::size_t k = 0; k < o.size(); ++k) {

@@ -330,6 +330,7 @@ def test_reorder_and_back_is_bit_identical_and_any_thread_count_agrees(tmp_path)
     (lambda n: np.r_[np.arange(n - 1), n], "out of range"),
     (lambda n: np.r_[np.arange(n - 1), -1], "out of range"),
     (lambda n: np.zeros((n, 2), dtype=int), "1-D"),
+    (lambda n: np.arange(n) + 0.5, "integer"),
 ])
 def test_reorder_refuses_a_non_permutation_and_changes_nothing(order, message):
     w, ref = stepped_lattice(steps=50), stepped_lattice(steps=50)
