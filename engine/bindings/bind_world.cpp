@@ -7,6 +7,7 @@
 
 #include <array>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -316,7 +317,7 @@ void bind_world(py::module_& m) {
                 std::vector<std::uint32_t> o(static_cast<std::size_t>(a.shape(0)));
                 for (std::size_t k = 0; k < o.size(); ++k) {
                     const std::int64_t v = a.data()[k];
-                    if (v < 0 || v >= static_cast<std::int64_t>(w.n_particles()))
+                    if (v < 0 || v > std::numeric_limits<std::uint32_t>::max())  // World::reorder checks the rest
                         throw std::invalid_argument("order[" + std::to_string(k) + "] = " + std::to_string(v) +
                                                     " is out of range; allowed: a permutation of 0 .. n_particles - 1");
                     o[k] = static_cast<std::uint32_t>(v);

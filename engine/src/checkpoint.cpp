@@ -287,9 +287,7 @@ std::unique_ptr<World> CheckpointAccess::load(const std::string& path) {
     }
     for (std::size_t k = 1; k < w->wall_records_.size(); ++k)
         if (w->wall_records_[k].particle < w->wall_records_[k - 1].particle) in.corrupt("wall record order");
-    w->wall_start_.assign(n + 1, 0);
-    for (const auto& r : w->wall_records_) ++w->wall_start_[r.particle + 1];
-    for (std::size_t i = 0; i < n; ++i) w->wall_start_[i + 1] += w->wall_start_[i];
+    wall_record_offsets(w->wall_records_, n, w->wall_start_);
     in.expect_end();
 
     w->detector_.invalidate();

@@ -125,10 +125,10 @@ void ContactDetector::rebuild(const double* xyz, const double* radii, std::size_
     double fraction = policy_.rebuild_fraction;
     const double wide = r_max == r_min ? equal_sphere_budget_fraction(overlap_guard_) : 0.0;
     if (wide > fraction) {
-        // the last interval as it would have been at the base budget (displacements grow about linearly in time)
-        const bool timed = valid_ && stats_.rebuilds > 0 && budget_fraction_ > 0.0;
+        // The last interval as it would have been at the base budget (displacements grow about linearly in time);
+        // a forced build (invalidate(), valid_ false) has no interval and keeps the previous choice.
         const double base_steps = double(stats_.steps_since_rebuild + 1) * fraction / budget_fraction_;
-        if (timed ? base_steps < kWideBudgetBelowSteps : budget_fraction_ > fraction) fraction = wide;
+        if (valid_ ? base_steps < kWideBudgetBelowSteps : budget_fraction_ > fraction) fraction = wide;
     }
     if (fraction > policy_.rebuild_fraction) ++stats_.wide_builds;
     budget_fraction_ = fraction;

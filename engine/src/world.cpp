@@ -596,10 +596,7 @@ __attribute__((flatten)) bool World::compute_forces(double history_dt_s, bool re
     // Blocks are contiguous and ascending, so concatenating in block order keeps the records sorted by grain.
     for (int block = 0; block < blocks_used; ++block)
         records.insert(records.end(), thread_wall_records_[block].begin(), thread_wall_records_[block].end());
-    std::vector<std::uint32_t>& start = wall_start_prev_;
-    start.assign(n + 1, 0);
-    for (const auto& rec : records) ++start[rec.particle + 1];
-    for (std::size_t i = 0; i < n; ++i) start[i + 1] += start[i];
+    wall_record_offsets(records, n, wall_start_prev_);
     // The previous evaluation's springs and wall records stay in the *_next_ / *_prev_ buffers until the next
     // evaluation: a failed step swaps them back (undo_last_force_evaluation) instead of copying every step.
     wall_records_prev_.swap(wall_records_);

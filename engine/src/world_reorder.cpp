@@ -81,9 +81,7 @@ void World::reorder(const std::vector<std::uint32_t>& order) {
     for (WallContactRecord& r : wall_records_) r.particle = new_index[r.particle];
     std::stable_sort(wall_records_.begin(), wall_records_.end(),
                      [](const WallContactRecord& a, const WallContactRecord& b) { return a.particle < b.particle; });
-    wall_start_.assign(n + 1, 0);
-    for (const WallContactRecord& r : wall_records_) ++wall_start_[r.particle + 1];
-    for (std::size_t i = 0; i < n; ++i) wall_start_[i + 1] += wall_start_[i];
+    wall_record_offsets(wall_records_, n, wall_start_);
     wall_records_prev_.clear();
     wall_start_prev_.clear();
 

@@ -74,6 +74,14 @@ struct WallContactRecord {
     double normal_force_n;
 };
 
+// Per-grain offsets of wall records sorted by particle: grain i's records are [start[i], start[i + 1]).
+inline void wall_record_offsets(const std::vector<WallContactRecord>& records, std::size_t n,
+                                std::vector<std::uint32_t>& start) {
+    start.assign(n + 1, 0);
+    for (const WallContactRecord& r : records) ++start[r.particle + 1];
+    for (std::size_t i = 0; i < n; ++i) start[i + 1] += start[i];
+}
+
 struct FluxPlane {
     double z_m;               // container frame
     std::int64_t count = 0;   // net number of grains that crossed downwards (down +1, up −1)
