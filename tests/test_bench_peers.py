@@ -68,13 +68,35 @@ def test_lammps_bins_equal_grains_and_uses_multi_collections_for_the_trimodal_mi
         assert 2 * r < cut < 2 * r * 1.01
 
 
-def test_stacked_beds_are_the_p1_and_p2_multiples_of_the_unit_bed():
+def test_stacked_beds_are_the_p1_multiples_of_the_mono_unit_bed():
     import bench_engine as be
 
-    assert be.is_stacked("mono", 50_000) and be.is_stacked("trimodal", 30_000)
+    assert be.is_stacked("mono", 50_000)
     assert not be.is_stacked("mono", 10_000)     # the unit itself is poured
     assert not be.is_stacked("mono", 100_000)    # the paper's case 1 bed is poured in its 100 mm cylinder
     assert not be.is_stacked("mono", 25_000)     # not a multiple of the unit
-    # stacked beds keep the unit's cylinder
+    assert not be.is_stacked("trimodal", 30_000)  # tri-modal beds are built at their size (place_trimodal)
+    # stacked beds keep the unit's cylinder; tri-modal cylinders grow with the bed (solids ~one diameter tall)
     assert be.bed_geometry("mono", 50_000)[0] == be.bed_geometry("mono", 10_000)[0] == 0.018
-    assert be.bed_geometry("trimodal", 30_000)[0] == be.bed_geometry("trimodal", 10_000)[0]
+    r4, r5 = be.bed_geometry("trimodal", 10_000)[0], be.bed_geometry("trimodal", 100_000)[0]
+    assert r5 / r4 == pytest.approx(10 ** (1 / 3), rel=1e-12) and 0.013 < r4 < 0.015
+
+
+def test_a_committed_bed_file_gives_back_the_grains_and_refuses_another_size(tmp_path):
+    import bench_engine as be
+    import vtap_engine as ve
+
+    w = ve.World(contact_model="hertz_mindlin", seed=1)
+    m = w.add_material(density_kgpm3=2500.0, youngs_modulus_pa=5e6, poisson_ratio=0.3, restitution=0.5,
+                       friction=0.5)
+    rng = np.random.default_rng(2)
+    xyz = np.column_stack([np.arange(50) * 2.1e-3 - 0.05, rng.uniform(-1e-3, 1e-3, 50), np.full(50, 1e-3)])
+    w.add_spheres(xyz, np.full(50, 1e-3), material=m)
+    path = tmp_path / "mono_50.npz"
+    be.write_bed_file(w, "mono", 50, path)
+    again = be.bed_from_file("mono", 50, path, threads=1)
+    np.testing.assert_array_equal(np.asarray(again.positions), xyz)
+    np.testing.assert_array_equal(np.asarray(again.radii), np.full(50, 1e-3))
+    assert again.dt_s == again.critical_dt_s()
+    with pytest.raises(ValueError, match="50 grains; allowed: 60"):
+        be.bed_from_file("mono", 60, path, threads=1)

@@ -6,12 +6,15 @@ Beds (Hertz-Mindlin with history, e = 0.5, mu = 0.5, E = 5e6 Pa (trimodal 2e7), 
   mono     2 mm grains; 1e4 grains in a 36 mm cylinder (the peers' P1), 1e5 in a 100 mm one (the paper's case 1);
            2e4-5e4 in the 36 mm cylinder are stacked copies of the settled 1e4 bed, settled again (P1 at 5e4)
   trimodal 35:5:1 diameters (21 / 3 / 0.6 mm) at 70:20:10 by mass (~98.5 % fines by count: 1e4 grains hold one
-           coarse grain); the cylinder (28 mm) is sized so the 1e4 bed is about one cylinder diameter tall;
-           multiples of 1e4 are stacked copies of the 1e4 bed in its cylinder (P2 at 3e4; 1e5: ten layers,
-           ~0.22 m tall), settled again
+           coarse grain, 1e5 ten); the cylinder is sized so that the solids would fill about one cylinder diameter
+           at a packing fraction of 0.65 (28 mm at 1e4, 40 mm at 3e4, 60 mm at 1e5); built size by size so that
+           each fills the pores of the larger (place_trimodal), then settled
 --quick: only the 1e4 beds and fewer steps. Beds are poured once and cached (checkpoints) under build/bench-cache/;
 pouring is the slow part (the trimodal bed's step, ~0.9 us, is set by the 0.6 mm fines). A pour saves its checkpoint
-every --save-every-s of wall time, so an interrupted pour goes on with --resume.
+every --save-every-s of wall time, so an interrupted pour goes on with --resume. A settled bed is also written to
+engine/bench/beds/<bed>.npz (centres and radii, ~25 bytes per grain), which is committed: a fresh checkout builds
+its cache from those in seconds (the grains at rest, re-settled for a few thousand steps as their friction springs
+build up again) instead of pouring for hours.
 Each measurement runs in a fresh subprocess so the RSS delta (after loading and stepping, minus a bare interpreter
 with vtap_engine imported) is the world's own memory.
 """
@@ -29,6 +32,7 @@ from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
 DEFAULT_CACHE = HERE.parent.parent / "build" / "bench-cache"
+BEDS_DIR = HERE / "beds"
 
 MATERIAL = dict(density_kgpm3=2500.0, youngs_modulus_pa=5e6, poisson_ratio=0.3, restitution=0.5, friction=0.5)
 # A 21 mm grain resting on ~10 fines of 0.6 mm squeezes them by ~8 % of their radius at E = 5e6 Pa, at the
@@ -45,19 +49,22 @@ INSERTION_PACKING_FRACTION = 0.3
 MONO_POUR_MAX_OVERLAP_RATIO = 0.2
 MONO_POUR_REBUILD_FRACTION = 0.27
 ENGINE_DEFAULT_REBUILD_FRACTION = 0.1
+# A 3 mm grain landing on 0.6 mm fines can squeeze one past the default guard (0.1 r) for a moment. The benchmark
+# is about cost; the largest overlap of the settled bed is reported with it.
+TRIMODAL_MAX_OVERLAP_RATIO = 0.5
 # P1 at 5e4 grains (the peers' problem: 36 mm cylinder): poured from random insertion the column would be ~0.8 m
 # tall and its top would land at ~3 m/s, far past the overlap guard at E = 5e6 Pa. Such beds are built instead as
 # copies of the 1e4 bed stacked 0.5 mm apart and settled again (each copy drops by about a grain diameter):
-# mono 2e4-5e4 in the 36 mm cylinder, trimodal multiples of 1e4 in the 1e4 bed's cylinder (P2 at 3e4: three
-# 1e4 layers, each with its coarse grain at the bottom, as the 1e4 pour left it).
+# mono 2e4-5e4 in the 36 mm cylinder. (Tri-modal beds were stacked so too until session 9: a copy's flat bottom
+# lands on the coarse grain sticking out of the copy below, and its fines cascade around it for a long time; the
+# ten-copy 1e5 bed was still rearranging after 0.05 s of simulated time, 40 min of wall time.)
 STACK_UNIT_GRAINS = 10_000
 STACKED_MONO_MAX_GRAINS = 50_000
 STACK_GAP_M = 0.5e-3
 
 
 def is_stacked(kind: str, n: int) -> bool:
-    return (n > STACK_UNIT_GRAINS and n % STACK_UNIT_GRAINS == 0
-            and (kind == "trimodal" or n <= STACKED_MONO_MAX_GRAINS))
+    return kind == "mono" and n > STACK_UNIT_GRAINS and n % STACK_UNIT_GRAINS == 0 and n <= STACKED_MONO_MAX_GRAINS
 
 
 def rss_bytes() -> int:
@@ -110,40 +117,57 @@ def new_bed(kind: str, n: int, threads: int = 1):
     # overlaps ~0.12 r for a moment (the 1e5 pour stopped at the default 0.1 r guard at t = 0.13 s); mono pours
     # set 0.2 below (MONO_POUR_MAX_OVERLAP_RATIO, tied to their rebuild budget).
     if kind == "trimodal":
-        # A 3 mm grain landing on 0.6 mm fines can squeeze one past the default guard (0.1 r) for a moment. The
-        # benchmark is about cost; the largest overlap of the settled bed is reported with it.
-        w.max_overlap_ratio = 0.5
+        w.max_overlap_ratio = TRIMODAL_MAX_OVERLAP_RATIO
     return w
 
 
 def place_trimodal(w, material: int, radii, cylinder_radius_m: float) -> None:
-    """The coarse grains first, poured alone onto the base (a 21 mm grain, 43 000 fines' mass, landing on soft
-    fines would squeeze them past half their radius); then the medium and fine grains placed around and above
-    them from the base up, so that they fill the space under the coarse grains' overhang where they lie. (Rained
-    in from above, the fines trickled into that cavity along the wall for more than 0.5 s of simulated time: the
-    first bed of this kind never settled.) Numbered along a Morton curve at the end."""
+    """The blend built as its sizes fill each other's pores: the coarse grains poured alone onto the base (a 21 mm
+    grain, 43 000 fines' mass, landing on soft fines would squeeze them past half their radius); then the medium
+    grains placed without overlap around and above them from the base up and poured (their step is 5x the fines');
+    then the fines placed on a jittered lattice in the pores that leaves, from the base up
+    (insertion.fill_from_below), so that they settle by a small compaction. (Rained in from above, or placed by
+    random insertion, whose packing jams near 0.38, the fines trickled down into the pores under the coarse grains'
+    overhang for 0.5-1 s of simulated time, ~1e6 steps.) Numbered along a Morton curve at the end."""
     import numpy as np
     from vtap_engine import insertion
 
-    coarse = radii == radii.max()
-    big, rest = radii[coarse], radii[~coarse]
-    band = insertion.region_height_for(big, cylinder_radius_m, packing_fraction=INSERTION_PACKING_FRACTION)
-    w.add_spheres(insertion.place_without_overlap(big, insertion.CylinderRegion(cylinder_radius_m, 0.0, band),
-                                                  seed=4), big, material=material)
-    w.dt_s = w.critical_dt_s()
-    w.settle(max_kinetic_energy_per_grain_j=0.5 * float(w.masses.mean()) * 1e-3**2, max_time_s=5.0)
-    centres, big_r = np.array(w.positions), np.array(w.radii)
-    # the rest in a column from the base; those that would overlap a coarse grain go to a band on top
-    height = insertion.region_height_for(rest, cylinder_radius_m, packing_fraction=INSERTION_PACKING_FRACTION)
-    xyz = insertion.place_without_overlap(rest, insertion.CylinderRegion(cylinder_radius_m, 0.0, height), seed=5)
-    gaps = np.linalg.norm(xyz[:, None, :] - centres[None, :, :], axis=2) - big_r[None, :] - rest[:, None]
-    inside = (gaps < 0.0).any(axis=1)
-    top = max(float(np.max(xyz[~inside, 2] + rest[~inside])), float(np.max(centres[:, 2] + big_r)))
-    again = rest[inside]
-    extra = insertion.region_height_for(again, cylinder_radius_m, packing_fraction=INSERTION_PACKING_FRACTION)
-    xyz[inside] = insertion.place_without_overlap(
-        again, insertion.CylinderRegion(cylinder_radius_m, top, top + extra), seed=6)
-    w.add_spheres(xyz, rest, material=material)
+    sizes = np.unique(radii)[::-1]
+    coarse, medium, fine = (radii[radii == s] for s in sizes)
+
+    def pour_alone(rest, seed: int) -> None:
+        """Add these grains from the base up around the grains in place (those that would overlap one go on top of
+        the column) and settle them with the grains in place."""
+        centres, placed_r = np.array(w.positions).reshape(-1, 3), np.array(w.radii)
+        height = insertion.region_height_for(rest, cylinder_radius_m, packing_fraction=INSERTION_PACKING_FRACTION)
+        xyz = insertion.place_without_overlap(rest, insertion.CylinderRegion(cylinder_radius_m, 0.0, height),
+                                              seed=seed)
+        if len(placed_r):
+            gaps = np.linalg.norm(xyz[:, None, :] - centres[None, :, :], axis=2) - placed_r[None, :] - rest[:, None]
+            inside = (gaps < 0.0).any(axis=1)
+            top = max(float(np.max(xyz[~inside, 2] + rest[~inside], initial=0.0)),
+                      float(np.max(centres[:, 2] + placed_r)))
+            again = rest[inside]
+            if len(again):
+                extra = insertion.region_height_for(again, cylinder_radius_m,
+                                                    packing_fraction=INSERTION_PACKING_FRACTION)
+                xyz[inside] = insertion.place_without_overlap(
+                    again, insertion.CylinderRegion(cylinder_radius_m, top, top + extra), seed=seed + 1)
+        w.add_spheres(xyz, rest, material=material)
+        w.dt_s = w.critical_dt_s()
+        threshold = 0.5 * float(w.masses.mean()) * 1e-3**2  # the mean grain at 1 mm/s
+        quiet = 0
+        while quiet < 3:  # three checks in a row: one check can catch a bouncing grain at the top of its flight
+            w.step(500)
+            quiet = quiet + 1 if translational_kinetic_energy_j(w) / w.n_particles < threshold else 0
+
+    pour_alone(coarse, seed=4)
+    pour_alone(medium, seed=6)
+    skeleton_top = float(np.max(np.asarray(w.positions)[:, 2] + w.radii))
+    xyz = insertion.fill_from_below(float(fine[0]), len(fine),
+                                    insertion.CylinderRegion(cylinder_radius_m, 0.0, skeleton_top + 0.1),
+                                    np.array(w.positions), np.array(w.radii), seed=8)
+    w.add_spheres(xyz, fine, material=material)
     w.sort_spatially()
     w.dt_s = w.critical_dt_s()
 
@@ -165,6 +189,34 @@ def stacked_bed(kind: str, n: int, unit_path: Path, threads: int = 1):
     return w
 
 
+def write_bed_file(w, kind: str, n: int, path: Path) -> None:
+    """The settled bed's grains (centres and radii, float64, in the engine's numbering) to path (.npz)."""
+    import numpy as np
+
+    path.parent.mkdir(parents=True, exist_ok=True)
+    np.savez_compressed(path, positions_m=np.asarray(w.positions), radii_m=np.asarray(w.radii),
+                        about=np.array(json.dumps(dict(kind=kind, n=n, sim_time_s=w.time_s, dt_s=w.dt_s))))
+    print(f"  wrote {path} ({path.stat().st_size / 1e6:.1f} MB)", flush=True)
+
+
+def bed_from_file(kind: str, n: int, path: Path, threads: int):
+    """The bench world of a committed bed file: its grains at rest in the bed's cylinder (the friction springs
+    build up again in the first steps; pour() re-settles it)."""
+    import numpy as np
+
+    with np.load(path) as data:
+        xyz, radii = data["positions_m"], data["radii_m"]
+    if xyz.shape != (n, 3) or radii.shape != (n,):
+        raise ValueError(f"{path}: {xyz.shape[0]} grains; allowed: {n} ({kind}_{n})")
+    radius, _ = bed_geometry(kind, n)
+    w, m = empty_bed(kind, radius, threads)
+    w.add_spheres(xyz, radii, material=m)
+    w.dt_s = w.critical_dt_s()
+    if kind == "trimodal":
+        w.max_overlap_ratio = TRIMODAL_MAX_OVERLAP_RATIO
+    return w
+
+
 def renumber_bed(path: Path) -> None:
     """Rewrite a cached bed with its grains numbered along a Morton curve (World.sort_spatially), as vtap's
     insertion numbers them; beds poured before that, or mixed by a long pour, have touching grains far apart in
@@ -179,14 +231,19 @@ def renumber_bed(path: Path) -> None:
 
 
 def pour(kind: str, n: int, path: Path, budget_s: float, threads: int, save_every_s: float) -> None:
-    """Pour (or, if a cached unsettled bed exists, keep settling it) for at most budget_s of wall time. Settled:
-    the translational kinetic energy per grain is below that of the mean grain at 1 mm/s."""
+    """Pour (or, if a cached unsettled bed exists, keep settling it; or, if a committed bed file exists, settle
+    that) for at most budget_s of wall time. Settled: the translational kinetic energy per grain is below that of
+    the mean grain at 1 mm/s at two checks in a row, 2000 steps apart."""
     import vtap_engine as ve
 
     radius, _ = bed_geometry(kind, n)
+    committed = BEDS_DIR / f"{kind}_{n}.npz"
     if path.exists():
         w = ve.World.load(str(path))
         w.threads = threads
+    elif committed.exists():
+        print(f"  from {committed}", flush=True)
+        w = bed_from_file(kind, n, committed, threads)
     elif is_stacked(kind, n):
         unit_path = path.with_name(f"{kind}_{STACK_UNIT_GRAINS}.vtap")
         if not unit_path.exists():
@@ -201,6 +258,7 @@ def pour(kind: str, n: int, path: Path, budget_s: float, threads: int, save_ever
     grain_ke = 0.5 * float(w.masses.mean()) * 1e-3**2  # mean grain at 1 mm/s
     t0 = time.time()
     settled = False
+    quiet = 0
     last_status = last_save = t0
 
     def save() -> None:
@@ -214,9 +272,12 @@ def pour(kind: str, n: int, path: Path, budget_s: float, threads: int, save_ever
     while time.time() - t0 < budget_s:
         w.step(2000)
         ke_per_grain = translational_kinetic_energy_j(w) / w.n_particles
-        if ke_per_grain < grain_ke:
+        quiet = quiet + 1 if ke_per_grain < grain_ke else 0
+        if quiet == 2:
             settled = True
             w.sort_spatially()  # the pour mixed the insertion's numbering (see renumber_bed)
+            if not committed.exists():
+                write_bed_file(w, kind, n, committed)
             break
         if time.time() - last_save > save_every_s:
             last_save = time.time()

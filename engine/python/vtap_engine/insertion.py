@@ -20,7 +20,8 @@ import numpy as np
 
 from . import _core
 
-__all__ = ["CylinderRegion", "BoxRegion", "place_without_overlap", "region_height_for", "spatial_order"]
+__all__ = ["CylinderRegion", "BoxRegion", "place_without_overlap", "fill_from_below", "region_height_for",
+           "spatial_order"]
 
 
 @dataclass(frozen=True)
@@ -73,6 +74,79 @@ def place_without_overlap(radii_m: Sequence[float] | np.ndarray, region: Cylinde
         return _core.place_without_overlap_box(r, _vec3("region.lo_m", region.lo_m), _vec3("region.hi_m", region.hi_m),
                                                int(seed), float(min_gap_m), int(max_attempts_per_grain))
     raise ValueError(f"region = {region!r}; allowed: insertion.CylinderRegion or insertion.BoxRegion")
+
+
+# Nearest-neighbour distance of fill_from_below's lattice over one grain diameter: 1.10 puts equal spheres at a
+# packing fraction of 0.74 / 1.10**3 = 0.56 before the jitter (random loose packing is ~0.56-0.60), so a fill
+# settles by a small compaction, not by a flow.
+FILL_LATTICE_SPACING = 1.10
+
+
+def fill_from_below(radius_m: float, count: int, region: CylinderRegion, obstacle_positions_m=None,
+                    obstacle_radii_m=None, seed: int = 0, spacing: float = FILL_LATTICE_SPACING) -> np.ndarray:
+    """Centres (count, 3) in metres of equal grains of radius radius_m that fill the space the obstacles leave in
+    a vertical cylinder, from its base up: the sites of a face-centred cubic lattice (nearest neighbours spacing x
+    one diameter apart), each moved by a random offset small enough that no two grains touch, the lowest sites that
+    overlap neither an obstacle nor the region's boundary taken first (ties between the sites of one lattice layer
+    broken at random). Random insertion cannot do this: it jams near a packing fraction of 0.38, so fines rained
+    into the pores of a coarse bed leave them half empty and settle by flowing for a long time; a lattice fill
+    reaches every pore at ~0.56 and settles by a small compaction. Deterministic for a given seed.
+
+    Raises ValueError for bad input, or when the region holds fewer than count free sites (make it taller)."""
+    from scipy.spatial import cKDTree
+
+    r = float(radius_m)
+    if not (np.isfinite(r) and r > 0):
+        raise ValueError(f"radius_m = {radius_m!r}; allowed: > 0")
+    if isinstance(count, bool) or not isinstance(count, (int, np.integer)) or count < 0:
+        raise ValueError(f"count = {count!r}; allowed: an integer >= 0")
+    if not (np.isfinite(spacing) and 1.0 < spacing <= 2.0):
+        raise ValueError(f"spacing = {spacing!r}; allowed: (1, 2] (nearest-neighbour distance / diameter)")
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or not 0 <= seed < 2**64:
+        raise ValueError(f"seed = {seed!r}; allowed: an integer in [0, 2**64)")
+    if not isinstance(region, CylinderRegion):
+        raise ValueError(f"region = {region!r}; allowed: insertion.CylinderRegion")
+    free_radius = float(region.radius_m) - r
+    if not free_radius > 0 or not region.z_max_m - region.z_min_m >= 2 * r:
+        raise ValueError(f"region = {region!r}; allowed: a cylinder wider and taller than one grain diameter "
+                         f"({2 * r:g} m)")
+    if (obstacle_positions_m is None) != (obstacle_radii_m is None):
+        raise ValueError("obstacle_positions_m and obstacle_radii_m: give both or neither")
+    obs_xyz = np.zeros((0, 3)) if obstacle_positions_m is None else np.asarray(obstacle_positions_m, dtype=np.float64)
+    obs_r = np.zeros(0) if obstacle_radii_m is None else _radii(obstacle_radii_m)
+    if obs_xyz.ndim != 2 or obs_xyz.shape[1] != 3 or obs_xyz.shape[0] != obs_r.shape[0]:
+        raise ValueError(f"obstacle_positions_m has shape {obs_xyz.shape} for {obs_r.shape[0]} obstacle radii; "
+                         "allowed: (M, 3) with M = len(obstacle_radii_m)")
+    if count == 0:
+        return np.zeros((0, 3))
+
+    rng = np.random.default_rng(int(seed))
+    cube = 2.0 * r * spacing * np.sqrt(2.0)  # FCC cube edge for that nearest-neighbour distance
+    basis = np.array([[0, 0, 0], [0.5, 0.5, 0], [0.5, 0, 0.5], [0, 0.5, 0.5]]) * cube
+    n_xy = int(np.ceil(2 * free_radius / cube)) + 1
+    n_z = int(np.floor((region.z_max_m - region.z_min_m - 2 * r) / cube)) + 1
+    i, j, k = np.meshgrid(np.arange(n_xy), np.arange(n_xy), np.arange(n_z), indexing="ij")
+    cells = np.stack([i.ravel(), j.ravel(), k.ravel()], axis=1) * cube
+    sites = (cells[:, None, :] + basis[None, :, :]).reshape(-1, 3)
+    sites += np.array([-free_radius, -free_radius, region.z_min_m + r])
+    sites = sites[np.lexsort((sites[:, 1], sites[:, 0], sites[:, 2]))]  # a fixed order before the random draws
+    layer = np.round((sites[:, 2] - region.z_min_m - r) / (0.5 * cube)).astype(np.int64)
+    # a uniform offset in a ball of radius r (spacing - 1): two sites are >= 2 r spacing apart, so grains never touch
+    jitter = rng.normal(size=sites.shape)
+    jitter *= (r * (spacing - 1.0) * rng.random(len(sites)) ** (1 / 3) / np.linalg.norm(jitter, axis=1))[:, None]
+    xyz = sites + jitter
+    inside = ((np.hypot(xyz[:, 0], xyz[:, 1]) <= free_radius) & (xyz[:, 2] >= region.z_min_m + r)
+              & (xyz[:, 2] <= region.z_max_m - r))
+    if len(obs_r):
+        hits = cKDTree(xyz).query_ball_point(obs_xyz, obs_r + r)
+        blocked = np.concatenate([np.asarray(h, dtype=np.int64) for h in hits])
+        inside[blocked] = False
+    free = np.flatnonzero(inside)
+    if len(free) < count:
+        raise ValueError(f"count = {count}; allowed: at most {len(free)} grains of radius {r:g} m fit in {region!r} "
+                         "around the obstacles (make the region taller)")
+    chosen = free[np.lexsort((rng.random(len(free)), layer[free]))[:count]]
+    return xyz[np.sort(chosen)]
 
 
 def region_height_for(radii_m: Sequence[float] | np.ndarray, radius_m: float, packing_fraction: float = 0.25) -> float:
