@@ -75,11 +75,25 @@ def test_stacked_beds_are_the_p1_multiples_of_the_mono_unit_bed():
     assert not be.is_stacked("mono", 10_000)     # the unit itself is poured
     assert not be.is_stacked("mono", 100_000)    # the paper's case 1 bed is poured in its 100 mm cylinder
     assert not be.is_stacked("mono", 25_000)     # not a multiple of the unit
-    assert not be.is_stacked("trimodal", 30_000)  # tri-modal beds are built at their size (place_trimodal)
-    # stacked beds keep the unit's cylinder; tri-modal cylinders grow with the bed (solids ~one diameter tall)
+    assert not be.is_stacked("trimodal", 30_000)  # tri-modal multiples are copies side by side
+    assert be.is_side_by_side("trimodal", 100_000) and not be.is_side_by_side("trimodal", 10_000)
+    assert not be.is_side_by_side("mono", 50_000)
+    # stacked and side-by-side beds keep the unit's cylinder
     assert be.bed_geometry("mono", 50_000)[0] == be.bed_geometry("mono", 10_000)[0] == 0.018
-    r4, r5 = be.bed_geometry("trimodal", 10_000)[0], be.bed_geometry("trimodal", 100_000)[0]
-    assert r5 / r4 == pytest.approx(10 ** (1 / 3), rel=1e-12) and 0.013 < r4 < 0.015
+    r = be.bed_geometry("trimodal", 10_000)[0]
+    assert be.bed_geometry("trimodal", 100_000)[0] == r and 0.013 < r < 0.015
+
+
+def test_side_by_side_cylinders_are_a_centred_grid_whose_walls_never_meet():
+    import bench_engine as be
+
+    assert be.cylinder_axes("trimodal", 10_000) == [(0.0, 0.0)]
+    axes = np.array(be.cylinder_axes("trimodal", 100_000))
+    r = be.bed_geometry("trimodal", 100_000)[0]
+    assert axes.shape == (10, 2) and len({tuple(a) for a in axes}) == 10
+    gaps = np.linalg.norm(axes[:, None] - axes[None], axis=2)[np.triu_indices(10, k=1)] - 2 * r
+    assert gaps.min() == pytest.approx(be.SIDE_BY_SIDE_GAP_M, rel=1e-9)
+    np.testing.assert_allclose(axes.min(axis=0), -axes.max(axis=0), atol=1e-15)  # centred on the origin
 
 
 def test_a_committed_bed_file_gives_back_the_grains_and_refuses_another_size(tmp_path):

@@ -6,9 +6,14 @@ Beds (Hertz-Mindlin with history, e = 0.5, mu = 0.5, E = 5e6 Pa (trimodal 2e7), 
   mono     2 mm grains; 1e4 grains in a 36 mm cylinder (the peers' P1), 1e5 in a 100 mm one (the paper's case 1);
            2e4-5e4 in the 36 mm cylinder are stacked copies of the settled 1e4 bed, settled again (P1 at 5e4)
   trimodal 35:5:1 diameters (21 / 3 / 0.6 mm) at 70:20:10 by mass (~98.5 % fines by count: 1e4 grains hold one
-           coarse grain, 1e5 ten); the cylinder is sized so that the solids would fill about one cylinder diameter
-           at a packing fraction of 0.65 (28 mm at 1e4, 40 mm at 3e4, 60 mm at 1e5); built size by size so that
-           each fills the pores of the larger (place_trimodal), then settled
+           coarse grain); the 1e4 bed is built size by size so that each fills the pores of the larger
+           (place_trimodal) in a 28 mm cylinder (the solids would fill about one diameter at a packing fraction of
+           0.65), then settled. Multiples of 1e4 (1e5: ten) are copies of the settled 1e4 bed in as many 28 mm
+           cylinders side by side, 1 mm apart, in one world (one triangulation, one force loop: the engine's cost
+           at that count), settled again. A single tri-modal bed of 1e5 grains does not settle in hours here:
+           stacked in one cylinder, each copy's fines cascade around the coarse grain sticking out of the copy
+           below (still rearranging after 0.05 s, 40 min of wall time); built size by size at its own size, its
+           fines take >= 0.2 s (2e5 steps of 1e5 grains) to flow into the pores under the coarse grains.
 --quick: only the 1e4 beds and fewer steps. Beds are poured once and cached (checkpoints) under build/bench-cache/;
 pouring is the slow part (the trimodal bed's step, ~0.9 us, is set by the 0.6 mm fines). A pour saves its checkpoint
 every --save-every-s of wall time, so an interrupted pour goes on with --resume. A settled bed is also written to
@@ -63,8 +68,27 @@ STACKED_MONO_MAX_GRAINS = 50_000
 STACK_GAP_M = 0.5e-3
 
 
+SIDE_BY_SIDE_GAP_M = 1e-3
+
+
 def is_stacked(kind: str, n: int) -> bool:
     return kind == "mono" and n > STACK_UNIT_GRAINS and n % STACK_UNIT_GRAINS == 0 and n <= STACKED_MONO_MAX_GRAINS
+
+
+def is_side_by_side(kind: str, n: int) -> bool:
+    return kind == "trimodal" and n > STACK_UNIT_GRAINS and n % STACK_UNIT_GRAINS == 0
+
+
+def cylinder_axes(kind: str, n: int) -> list[tuple[float, float]]:
+    """(x, y) of each cylinder's axis: one at the origin, or the side-by-side copies on a square grid (rows of
+    ceil(sqrt(copies)), SIDE_BY_SIDE_GAP_M between neighbouring walls), centred on the origin."""
+    if not is_side_by_side(kind, n):
+        return [(0.0, 0.0)]
+    copies = n // STACK_UNIT_GRAINS
+    cols = math.ceil(math.sqrt(copies))
+    rows = math.ceil(copies / cols)
+    pitch = 2.0 * bed_geometry(kind, n)[0] + SIDE_BY_SIDE_GAP_M
+    return [((k % cols - (cols - 1) / 2) * pitch, (k // cols - (rows - 1) / 2) * pitch) for k in range(copies)]
 
 
 def rss_bytes() -> int:
@@ -76,7 +100,7 @@ def bed_geometry(kind: str, n: int) -> tuple[float, object]:
     """(cylinder radius, psd spec) for a bed of n grains."""
     from vtap_engine import psd
 
-    if is_stacked(kind, n):
+    if is_stacked(kind, n) or is_side_by_side(kind, n):
         return bed_geometry(kind, STACK_UNIT_GRAINS)
     if kind == "mono":
         spec = psd.Multimodal(diameters_m=[2e-3], mass_fractions=[1.0])
@@ -89,13 +113,15 @@ def bed_geometry(kind: str, n: int) -> tuple[float, object]:
     return max(radius, 2.5e-3), spec
 
 
-def empty_bed(kind: str, radius: float, threads: int):
-    """(World, material id): the bench's material for `kind` and its closed cylinder, no grains yet."""
+def empty_bed(kind: str, radius: float, threads: int, axes=((0.0, 0.0),)):
+    """(World, material id): the bench's material for `kind` and its closed cylinders (one per axis), no grains."""
     import vtap_engine as ve
 
     w = ve.World(contact_model="hertz_mindlin", seed=7, threads=threads)
     m = w.add_material(**dict(MATERIAL, youngs_modulus_pa=YOUNGS_MODULUS_PA[kind]))
-    w.add_cylinder(radius_m=radius, z_bottom_m=0.0, height_m=1.0, closed_bottom=True, material=m)
+    for x, y in axes:
+        w.add_cylinder(radius_m=radius, z_bottom_m=0.0, height_m=1.0, closed_bottom=True, material=m, axis_x_m=x,
+                       axis_y_m=y)
     return w, m
 
 
@@ -209,11 +235,28 @@ def bed_from_file(kind: str, n: int, path: Path, threads: int):
     if xyz.shape != (n, 3) or radii.shape != (n,):
         raise ValueError(f"{path}: {xyz.shape[0]} grains; allowed: {n} ({kind}_{n})")
     radius, _ = bed_geometry(kind, n)
-    w, m = empty_bed(kind, radius, threads)
+    w, m = empty_bed(kind, radius, threads, cylinder_axes(kind, n))
     w.add_spheres(xyz, radii, material=m)
     w.dt_s = w.critical_dt_s()
     if kind == "trimodal":
         w.max_overlap_ratio = TRIMODAL_MAX_OVERLAP_RATIO
+    return w
+
+
+def side_by_side_bed(kind: str, n: int, unit_path: Path, threads: int = 1):
+    """n / STACK_UNIT_GRAINS copies of the settled unit bed, each in its own cylinder (cylinder_axes), at rest."""
+    import numpy as np
+    import vtap_engine as ve
+
+    unit = ve.World.load(str(unit_path))
+    xyz, radii = np.array(unit.positions), np.array(unit.radii)
+    radius, _ = bed_geometry(kind, n)
+    axes = cylinder_axes(kind, n)
+    w, m = empty_bed(kind, radius, threads, axes)
+    for x, y in axes:  # copies in turn: each keeps the unit's (Morton) numbering
+        w.add_spheres(xyz + np.array([x, y, 0.0]), radii, material=m)
+    w.max_overlap_ratio = unit.max_overlap_ratio
+    w.dt_s = unit.dt_s
     return w
 
 
@@ -250,6 +293,12 @@ def pour(kind: str, n: int, path: Path, budget_s: float, threads: int, save_ever
             print(f"  stacking needs the {kind} {STACK_UNIT_GRAINS} bed first ...", flush=True)
             pour(kind, STACK_UNIT_GRAINS, unit_path, budget_s, threads, save_every_s)
         w = stacked_bed(kind, n, unit_path, threads)
+    elif is_side_by_side(kind, n):
+        unit_path = path.with_name(f"{kind}_{STACK_UNIT_GRAINS}.vtap")
+        if not unit_path.exists():
+            print(f"  the side-by-side bed needs the {kind} {STACK_UNIT_GRAINS} bed first ...", flush=True)
+            pour(kind, STACK_UNIT_GRAINS, unit_path, budget_s, threads, save_every_s)
+        w = side_by_side_bed(kind, n, unit_path, threads)
     else:
         w = new_bed(kind, n, threads)
     if kind == "mono":
@@ -322,21 +371,27 @@ def grains_per_diameter(w) -> dict:
     return {f"{1e3 * di:g} mm": int(ci) for di, ci in zip(d, count, strict=True)}
 
 
-def bed_packing_fraction(positions_m, radii_m, cylinder_radius_m: float) -> float:
+def bed_packing_fraction(positions_m, radii_m, cylinder_radius_m: float, axes=((0.0, 0.0),)) -> float:
     """Exact bulk packing fraction away from the wall, the base and the free surface (2 mean diameters each): the
-    number vtap and the peers must agree on for the same bed."""
+    number vtap and the peers must agree on for the same bed. Side by side: the mean over the cylinders (each
+    grain belongs to the nearest axis)."""
     import numpy as np
     from vtap_engine import measure as vm
 
-    d = 2.0 * float(np.mean(radii_m))
-    return vm.bulk_packing_fraction(positions_m, radii_m, cylinder_radius_m, wall_gap_m=2 * d, bottom_gap_m=2 * d,
-                                    top_gap_m=2 * d)
+    xyz, r = np.asarray(positions_m), np.asarray(radii_m)
+    d = 2.0 * float(np.mean(r))
+    centres = np.array([[x, y, 0.0] for x, y in axes])
+    nearest = np.argmin(np.linalg.norm(xyz[:, None, :2] - centres[None, :, :2], axis=2), axis=1)
+    return float(np.mean([vm.bulk_packing_fraction(xyz[nearest == k] - centres[k], r[nearest == k],
+                                                   cylinder_radius_m, wall_gap_m=2 * d, bottom_gap_m=2 * d,
+                                                   top_gap_m=2 * d) for k in range(len(centres))]))
 
 
 def measure(path: str, threads: int, steps: int) -> dict:
     """Runs in a subprocess: load the bed, step, report."""
     import vtap_engine as ve
 
+    meta = json.loads(Path(path).with_suffix(".json").read_text())
     base = rss_bytes()
     w = ve.World.load(path)
     w.threads = threads
@@ -363,9 +418,8 @@ def measure(path: str, threads: int, steps: int) -> dict:
         contacts_per_grain=w.coordination_number(),
         candidates_per_grain=s1["candidates_per_grain"],
         n=n, dt_s=w.dt_s, wall_s=wall,
-        packing_fraction=bed_packing_fraction(w.positions, w.radii,
-                                              json.loads(Path(path).with_suffix(".json").read_text())
-                                              ["cylinder_radius_m"]))
+        packing_fraction=bed_packing_fraction(w.positions, w.radii, meta["cylinder_radius_m"],
+                                              cylinder_axes(meta["kind"], meta["n"])))
 
 
 def main() -> None:

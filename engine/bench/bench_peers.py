@@ -29,7 +29,7 @@ HERE = Path(__file__).resolve().parent
 REPO = HERE.parent.parent
 sys.path.insert(0, str(HERE))
 
-from bench_engine import DEFAULT_CACHE, bed_geometry, bed_packing_fraction, new_bed  # noqa: E402
+from bench_engine import DEFAULT_CACHE, bed_geometry, bed_packing_fraction, is_side_by_side, new_bed  # noqa: E402
 from peers import data_file, decks  # noqa: E402
 from peers.problem import load_bed  # noqa: E402
 
@@ -153,6 +153,11 @@ def main() -> int:
     if args.pour:
         problems.append(pour_problem(args.out, args.pour_time_s))
     for name, checkpoint, steps in problems:
+        kind, _, count = name.rpartition("_")
+        if count.isdigit() and is_side_by_side(kind, int(count)):
+            print(f"{name}: copies in cylinders side by side; the peers' decks have one cylinder (P2 runs on "
+                  "single-cylinder beds)", file=sys.stderr)
+            return 2
         if not checkpoint.exists():
             print(f"{checkpoint} missing: pour it first (engine/bench/bench_engine.py --pour-only)", file=sys.stderr)
             return 2
