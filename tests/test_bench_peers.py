@@ -75,13 +75,14 @@ def test_stacked_beds_are_the_p1_multiples_of_the_mono_unit_bed():
     assert not be.is_stacked("mono", 10_000)     # the unit itself is poured
     assert not be.is_stacked("mono", 100_000)    # the paper's case 1 bed is poured in its 100 mm cylinder
     assert not be.is_stacked("mono", 25_000)     # not a multiple of the unit
-    assert not be.is_stacked("trimodal", 30_000)  # tri-modal multiples are copies side by side
-    assert be.is_side_by_side("trimodal", 100_000) and not be.is_side_by_side("trimodal", 10_000)
-    assert not be.is_side_by_side("mono", 50_000)
-    # stacked and side-by-side beds keep the unit's cylinder
+    assert not be.is_stacked("trimodal", 30_000)  # built at its own size (P2)
+    assert be.is_side_by_side("trimodal", 100_000) and not be.is_side_by_side("trimodal", 30_000)
+    assert not be.is_side_by_side("mono", 50_000) and not be.is_side_by_side("trimodal", 10_000)
+    # stacked and side-by-side beds keep the unit's cylinder; one built at its size gets a wider one
     assert be.bed_geometry("mono", 50_000)[0] == be.bed_geometry("mono", 10_000)[0] == 0.018
     r = be.bed_geometry("trimodal", 10_000)[0]
     assert be.bed_geometry("trimodal", 100_000)[0] == r and 0.013 < r < 0.015
+    assert be.bed_geometry("trimodal", 30_000)[0] == pytest.approx(r * 3 ** (1 / 3), rel=1e-12)
 
 
 def test_side_by_side_cylinders_are_a_centred_grid_whose_walls_never_meet():

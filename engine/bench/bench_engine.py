@@ -8,16 +8,19 @@ Beds (Hertz-Mindlin with history, e = 0.5, mu = 0.5, E = 5e6 Pa (trimodal 2e7), 
   trimodal 35:5:1 diameters (21 / 3 / 0.6 mm) at 70:20:10 by mass (~98.5 % fines by count: 1e4 grains hold one
            coarse grain); the 1e4 bed is built size by size so that each fills the pores of the larger
            (place_trimodal) in a 28 mm cylinder (the solids would fill about one diameter at a packing fraction of
-           0.65), then settled. Multiples of 1e4 (1e5: ten) are copies of the settled 1e4 bed in as many 28 mm
-           cylinders side by side, 1 mm apart, in one world (one triangulation, one force loop: the engine's cost
-           at that count), settled again. A single tri-modal bed of 1e5 grains does not settle in hours here:
-           stacked in one cylinder, each copy's fines cascade around the coarse grain sticking out of the copy
-           below (still rearranging after 0.05 s, 40 min of wall time); built size by size at its own size, its
-           fines take >= 0.2 s (2e5 steps of 1e5 grains) to flow into the pores under the coarse grains.
+           0.65), then settled; so is the 3e4 bed (P2) in a 40 mm cylinder. Multiples of 1e4 from 1e5 (1e5: ten)
+           are copies of the settled 1e4 bed in as many 28 mm cylinders side by side, 1 mm apart, in one world
+           (one triangulation, one force loop: the engine's cost at that count), settled again. The copies move
+           alike, so such a bed rebuilds as often as one copy. A single tri-modal bed of 1e5 grains does not
+           settle in hours here: stacked in one cylinder, each copy's fines cascade around the coarse grain
+           sticking out of the copy below (still rearranging after 0.05 s, 40 min of wall time); built size by
+           size, the 1e4 bed's fines flow into the pores under the coarse grain for 0.3 s (3.2e5 steps) after
+           their fill, which at 1e5 grains would be ~2 h here (not run).
 --quick: only the 1e4 beds and fewer steps. Beds are poured once and cached (checkpoints) under build/bench-cache/;
 pouring is the slow part (the trimodal bed's step, ~0.9 us, is set by the 0.6 mm fines). A pour saves its checkpoint
 every --save-every-s of wall time, so an interrupted pour goes on with --resume. A settled bed is also written to
-engine/bench/beds/<bed>.npz (centres and radii, ~25 bytes per grain), which is committed: a fresh checkout builds
+engine/bench/beds/<bed>.npz (centres and radii, ~25 bytes per grain; not the side-by-side copies, which re-settle
+from their unit in a minute), which is committed: a fresh checkout builds
 its cache from those in seconds (the grains at rest, re-settled for a few thousand steps as their friction springs
 build up again) instead of pouring for hours.
 Each measurement runs in a fresh subprocess so the RSS delta (after loading and stepping, minus a bare interpreter
@@ -68,6 +71,9 @@ STACKED_MONO_MAX_GRAINS = 50_000
 STACK_GAP_M = 0.5e-3
 
 
+# Tri-modal beds up to 3e4 (P2) are built at their own size in a cylinder that grows with them (3e4: 40 mm); from
+# 1e5 they are copies of the 1e4 bed side by side (see the module docstring).
+SIDE_BY_SIDE_MIN_GRAINS = 100_000
 SIDE_BY_SIDE_GAP_M = 1e-3
 
 
@@ -76,7 +82,7 @@ def is_stacked(kind: str, n: int) -> bool:
 
 
 def is_side_by_side(kind: str, n: int) -> bool:
-    return kind == "trimodal" and n > STACK_UNIT_GRAINS and n % STACK_UNIT_GRAINS == 0
+    return kind == "trimodal" and n >= SIDE_BY_SIDE_MIN_GRAINS and n % STACK_UNIT_GRAINS == 0
 
 
 def cylinder_axes(kind: str, n: int) -> list[tuple[float, float]]:
@@ -92,6 +98,12 @@ def cylinder_axes(kind: str, n: int) -> list[tuple[float, float]]:
 
 
 def rss_bytes() -> int:
+    """Resident set size after handing freed heap back to the system (malloc_trim): without it the figure holds
+    whatever the allocator kept from loading the checkpoint and from earlier builds (the same 1e4 bed read 1.75-1.97
+    kB per grain in two runs, 0.63 kB trimmed)."""
+    import ctypes
+
+    ctypes.CDLL("libc.so.6").malloc_trim(0)
     with open("/proc/self/statm") as f:
         return int(f.read().split()[1]) * os.sysconf("SC_PAGE_SIZE")
 
@@ -325,7 +337,7 @@ def pour(kind: str, n: int, path: Path, budget_s: float, threads: int, save_ever
         if quiet == 2:
             settled = True
             w.sort_spatially()  # the pour mixed the insertion's numbering (see renumber_bed)
-            if not committed.exists():
+            if not committed.exists() and not is_side_by_side(kind, n):  # copies of the unit re-settle in a minute
                 write_bed_file(w, kind, n, committed)
             break
         if time.time() - last_save > save_every_s:
@@ -485,7 +497,7 @@ def main() -> None:
               f"{r['candidates_per_grain']:>6.2f} {r['dt_s']:>8.2g} {r['settled']}")
     print(f"({steps} measured steps per run after 20 warm-up steps; build / extract: mean per rebuild "
           "(the warm-up's first build when none happened while measuring); "
-          "B/grain: RSS delta / N; Z: contacts per grain; OMP_WAIT_POLICY="
+          "B/grain: RSS delta / N after malloc_trim; Z: contacts per grain; OMP_WAIT_POLICY="
           f"{'PASSIVE' if args.omp_passive else os.environ.get('OMP_WAIT_POLICY', 'PASSIVE (vtap_engine default)')}; "
           f"load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} CPUs)")
 
