@@ -173,11 +173,11 @@ def place_trimodal(w, material: int, radii, cylinder_radius_m: float) -> None:
     sizes = np.unique(radii)[::-1]
     coarse, medium, fine = (radii[radii == s] for s in sizes)
 
-    def pour_alone(rest, seed: int) -> None:
+    def pour_alone(rest, seed: int, packing_fraction: float = INSERTION_PACKING_FRACTION) -> None:
         """Add these grains from the base up around the grains in place (those that would overlap one go on top of
         the column) and settle them with the grains in place."""
         centres, placed_r = np.array(w.positions).reshape(-1, 3), np.array(w.radii)
-        height = insertion.region_height_for(rest, cylinder_radius_m, packing_fraction=INSERTION_PACKING_FRACTION)
+        height = insertion.region_height_for(rest, cylinder_radius_m, packing_fraction=packing_fraction)
         xyz = insertion.place_without_overlap(rest, insertion.CylinderRegion(cylinder_radius_m, 0.0, height),
                                               seed=seed)
         if len(placed_r):
@@ -199,7 +199,9 @@ def place_trimodal(w, material: int, radii, cylinder_radius_m: float) -> None:
             w.step(500)
             quiet = quiet + 1 if translational_kinetic_energy_j(w) / w.n_particles < threshold else 0
 
-    pour_alone(coarse, seed=4)
+    # 21 mm grains in a cylinder two of them wide jam random insertion well below 0.3 (3e4: 7 grains, 40 mm); a
+    # lone one keeps the 0.3 band the committed 1e4 bed was built with
+    pour_alone(coarse, seed=4, packing_fraction=0.1 if len(coarse) > 1 else INSERTION_PACKING_FRACTION)
     pour_alone(medium, seed=6)
     skeleton_top = float(np.max(np.asarray(w.positions)[:, 2] + w.radii))
     xyz = insertion.fill_from_below(float(fine[0]), len(fine),
