@@ -115,3 +115,21 @@ def test_a_committed_bed_file_gives_back_the_grains_and_refuses_another_size(tmp
     assert again.dt_s == again.critical_dt_s()
     with pytest.raises(ValueError, match="50 grains; allowed: 60"):
         be.bed_from_file("mono", 60, path, threads=1)
+
+
+def test_grains_in_side_by_side_cylinders_touch_only_their_own_walls():
+    import bench_engine as be
+
+    axes = be.cylinder_axes("trimodal", 100_000)[:2]
+    radius = be.bed_geometry("trimodal", 100_000)[0]
+    w, m = be.empty_bed("trimodal", radius, threads=1, axes=axes)
+    # one 3 mm grain in each cylinder, against the wall that faces the other cylinder, resting on the base
+    r = 1.5e-3
+    (x0, y0), (x1, y1) = axes
+    w.add_spheres(np.array([[x0 + radius - r, y0, r], [x1 - radius + r, y1, r]]), np.full(2, r), material=m)
+    w.dt_s = 0.5 * w.critical_dt_s()
+    w.step(2000)
+    c = w.wall_contacts()
+    # each rests on its own cylinder's base; the neighbour's wall, 1 mm (SIDE_BY_SIDE_GAP_M) away, is never touched
+    assert set(zip(c["particle"].tolist(), c["wall"].tolist(), strict=True)) == {(0, 0), (1, 1)}
+    assert w.max_speed_mps() < 1e-3
