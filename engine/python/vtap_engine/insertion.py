@@ -93,8 +93,6 @@ def fill_from_below(radius_m: float, count: int, region: CylinderRegion, obstacl
     reaches every pore at ~0.56 and settles by a small compaction. Deterministic for a given seed.
 
     Raises ValueError for bad input, or when the region holds fewer than count free sites (make it taller)."""
-    from scipy.spatial import cKDTree
-
     r = float(radius_m)
     if not (np.isfinite(r) and r > 0):
         raise ValueError(f"radius_m = {radius_m!r}; allowed: > 0")
@@ -125,22 +123,29 @@ def fill_from_below(radius_m: float, count: int, region: CylinderRegion, obstacl
     basis = np.array([[0, 0, 0], [0.5, 0.5, 0], [0.5, 0, 0.5], [0, 0.5, 0.5]]) * cube
     n_xy = int(np.ceil(2 * free_radius / cube)) + 1
     n_z = int(np.floor((region.z_max_m - region.z_min_m - 2 * r) / cube)) + 1
+    origin = np.array([-free_radius, -free_radius, region.z_min_m + r])
+    # site (i, j, k, b) is number ((i n_xy + j) n_z + k) 4 + b: cell indices give the sites near a point directly
     i, j, k = np.meshgrid(np.arange(n_xy), np.arange(n_xy), np.arange(n_z), indexing="ij")
     cells = np.stack([i.ravel(), j.ravel(), k.ravel()], axis=1) * cube
-    sites = (cells[:, None, :] + basis[None, :, :]).reshape(-1, 3)
-    sites += np.array([-free_radius, -free_radius, region.z_min_m + r])
-    sites = sites[np.lexsort((sites[:, 1], sites[:, 0], sites[:, 2]))]  # a fixed order before the random draws
-    layer = np.round((sites[:, 2] - region.z_min_m - r) / (0.5 * cube)).astype(np.int64)
+    sites = (cells[:, None, :] + basis[None, :, :]).reshape(-1, 3) + origin
+    layer = np.round((sites[:, 2] - origin[2]) / (0.5 * cube)).astype(np.int64)
     # a uniform offset in a ball of radius r (spacing - 1): two sites are >= 2 r spacing apart, so grains never touch
     jitter = rng.normal(size=sites.shape)
     jitter *= (r * (spacing - 1.0) * rng.random(len(sites)) ** (1 / 3) / np.linalg.norm(jitter, axis=1))[:, None]
     xyz = sites + jitter
     inside = ((np.hypot(xyz[:, 0], xyz[:, 1]) <= free_radius) & (xyz[:, 2] >= region.z_min_m + r)
               & (xyz[:, 2] <= region.z_max_m - r))
-    if len(obs_r):
-        hits = cKDTree(xyz).query_ball_point(obs_xyz, obs_r + r)
-        blocked = np.concatenate([np.asarray(h, dtype=np.int64) for h in hits])
-        inside[blocked] = False
+    upper = np.array([n_xy, n_xy, n_z]) - 1
+    for centre, obstacle_r in zip(obs_xyz, obs_r, strict=True):
+        reach = obstacle_r + r  # a grain at a site closer than this to the centre overlaps the obstacle
+        lo = np.clip(np.floor((centre - reach - origin) / cube).astype(np.int64) - 1, 0, upper)
+        hi = np.clip(np.floor((centre + reach - origin) / cube).astype(np.int64) + 1, 0, upper)
+        if np.any(centre + reach < origin) or np.any(centre - reach > origin + upper * cube + cube):
+            continue
+        ci, cj, ck = np.meshgrid(*(np.arange(lo[d], hi[d] + 1) for d in range(3)), indexing="ij")
+        near = (((ci.ravel() * n_xy + cj.ravel()) * n_z + ck.ravel())[:, None] * 4 + np.arange(4)).ravel()
+        hit = near[np.einsum("ij,ij->i", xyz[near] - centre, xyz[near] - centre) < reach * reach]
+        inside[hit] = False
     free = np.flatnonzero(inside)
     if len(free) < count:
         raise ValueError(f"count = {count}; allowed: at most {len(free)} grains of radius {r:g} m fit in {region!r} "
