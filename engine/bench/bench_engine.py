@@ -60,6 +60,8 @@ ENGINE_DEFAULT_REBUILD_FRACTION = 0.1
 # A 3 mm grain landing on 0.6 mm fines can squeeze one past the default guard (0.1 r) for a moment. The benchmark
 # is about cost; the largest overlap of the settled bed is reported with it.
 TRIMODAL_MAX_OVERLAP_RATIO = 0.5
+# Simulated time a stage of place_trimodal (the coarse or the medium grains poured alone) may take to settle.
+STAGE_MAX_TIME_S = 20.0
 # P1 at 5e4 grains (the peers' problem: 36 mm cylinder): poured from random insertion the column would be ~0.8 m
 # tall and its top would land at ~3 m/s, far past the overlap guard at E = 5e6 Pa. Such beds are built instead as
 # copies of the 1e4 bed stacked 0.5 mm apart and settled again (each copy drops by about a grain diameter):
@@ -194,10 +196,14 @@ def place_trimodal(w, material: int, radii, cylinder_radius_m: float) -> None:
         w.add_spheres(xyz, rest, material=material)
         w.dt_s = w.critical_dt_s()
         threshold = 0.5 * float(w.masses.mean()) * 1e-3**2  # the mean grain at 1 mm/s
-        quiet = 0
+        quiet, start = 0, w.time_s
         while quiet < 3:  # three checks in a row: one check can catch a bouncing grain at the top of its flight
             w.step(500)
             quiet = quiet + 1 if translational_kinetic_energy_j(w) / w.n_particles < threshold else 0
+            # (with no rolling resistance the 3e4 bed's seven coarse grains rolled about the base for 3.7 s)
+            if w.time_s - start > STAGE_MAX_TIME_S:
+                raise RuntimeError(f"place_trimodal: the {len(rest)} grains of {2e3 * rest[0]:g} mm did not settle "
+                                   f"within {STAGE_MAX_TIME_S} s of simulated time")
 
     # 21 mm grains in a cylinder two of them wide jam random insertion well below 0.3 (3e4: 7 grains, 40 mm); a
     # lone one keeps the 0.3 band the committed 1e4 bed was built with
