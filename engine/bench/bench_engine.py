@@ -168,7 +168,8 @@ def place_trimodal(w, material: int, radii, cylinder_radius_m: float) -> None:
     then the fines placed on a jittered lattice in the pores that leaves, from the base up
     (insertion.fill_from_below), so that they settle by a small compaction. (Rained in from above, or placed by
     random insertion, whose packing jams near 0.38, the fines trickled down into the pores under the coarse grains'
-    overhang for 0.5-1 s of simulated time, ~1e6 steps.) Numbered along a Morton curve at the end."""
+    overhang for 0.5-1 s of simulated time, ~1e6 steps; filled so, the 1e4 bed's fines still flow into the wedges
+    next to the coarse grain and the wall for 0.3 s.) Numbered along a Morton curve at the end."""
     import numpy as np
     from vtap_engine import insertion
 
@@ -200,7 +201,7 @@ def place_trimodal(w, material: int, radii, cylinder_radius_m: float) -> None:
         while quiet < 3:  # three checks in a row: one check can catch a bouncing grain at the top of its flight
             w.step(500)
             quiet = quiet + 1 if translational_kinetic_energy_j(w) / w.n_particles < threshold else 0
-            # (with no rolling resistance the 3e4 bed's seven coarse grains rolled about the base for 3.7 s)
+            # (the 3e4 bed's coarse and medium stages took 3.7 s of simulated time together, in ~3 min)
             if w.time_s - start > STAGE_MAX_TIME_S:
                 raise RuntimeError(f"place_trimodal: the {len(rest)} grains of {2e3 * rest[0]:g} mm did not settle "
                                    f"within {STAGE_MAX_TIME_S} s of simulated time")
