@@ -201,7 +201,7 @@ def place_trimodal(w, material: int, radii, cylinder_radius_m: float) -> None:
         while quiet < 3:  # three checks in a row: one check can catch a bouncing grain at the top of its flight
             w.step(500)
             quiet = quiet + 1 if translational_kinetic_energy_j(w) / w.n_particles < threshold else 0
-            # (the 3e4 bed's coarse and medium stages took 3.7 s of simulated time together, in ~3 min)
+            # (the 3e4 bed's coarse and medium stages took 3.7 s of simulated time together)
             if w.time_s - start > STAGE_MAX_TIME_S:
                 raise RuntimeError(f"place_trimodal: the {len(rest)} grains of {2e3 * rest[0]:g} mm did not settle "
                                    f"within {STAGE_MAX_TIME_S} s of simulated time")
