@@ -20,9 +20,9 @@ Beds (Hertz-Mindlin with history, e = 0.5, mu = 0.5, E = 5e6 Pa (trimodal 2e7), 
 pouring is the slow part (the trimodal bed's step, ~0.9 us, is set by the 0.6 mm fines). A pour saves its checkpoint
 every --save-every-s of wall time, so an interrupted pour goes on with --resume. A settled bed is also written to
 engine/bench/beds/<bed>.npz (centres and radii, ~25 bytes per grain; not the side-by-side copies, which re-settle
-from their unit in a minute), which is committed: a fresh checkout builds
-its cache from those in seconds (the grains at rest, re-settled for a few thousand steps as their friction springs
-build up again) instead of pouring for hours.
+from their unit in a minute), which is committed: a fresh checkout builds its cache from those in a few minutes
+(the grains at rest, re-settled for a few thousand steps as their friction springs build up again) instead of
+pouring for hours.
 Each measurement runs in a fresh subprocess so the RSS delta (after loading and stepping, minus a bare interpreter
 with vtap_engine imported) is the world's own memory.
 """
@@ -219,18 +219,25 @@ def place_trimodal(w, material: int, radii, cylinder_radius_m: float) -> None:
     w.dt_s = w.critical_dt_s()
 
 
-def stacked_bed(kind: str, n: int, unit_path: Path, threads: int = 1):
-    """n / STACK_UNIT_GRAINS copies of the unit bed stacked in the same cylinder, at rest (see STACK_*)."""
+def copied_bed(kind: str, n: int, unit_path: Path, threads: int = 1):
+    """n / STACK_UNIT_GRAINS copies of the settled unit bed, at rest: stacked in the same cylinder (is_stacked, see
+    STACK_*), or each in its own cylinder side by side (is_side_by_side, cylinder_axes). Each copy keeps the unit's
+    (Morton) numbering; copies are added in turn (stacked: bottom to top)."""
     import numpy as np
     import vtap_engine as ve
 
     unit = ve.World.load(str(unit_path))
     xyz, radii = np.array(unit.positions), np.array(unit.radii)
-    copy_height = float(np.max(xyz[:, 2] + radii) - np.min(xyz[:, 2] - radii)) + STACK_GAP_M
     radius, _ = bed_geometry(kind, n)
-    w, m = empty_bed(kind, radius, threads)
-    for k in range(n // STACK_UNIT_GRAINS):  # each copy keeps its numbering; copies go bottom to top
-        w.add_spheres(xyz + np.array([0.0, 0.0, k * copy_height]), radii, material=m)
+    axes = cylinder_axes(kind, n)
+    if is_side_by_side(kind, n):
+        offsets = [(x, y, 0.0) for x, y in axes]
+    else:
+        copy_height = float(np.max(xyz[:, 2] + radii) - np.min(xyz[:, 2] - radii)) + STACK_GAP_M
+        offsets = [(0.0, 0.0, k * copy_height) for k in range(n // STACK_UNIT_GRAINS)]
+    w, m = empty_bed(kind, radius, threads, axes)
+    for offset in offsets:
+        w.add_spheres(xyz + np.array(offset), radii, material=m)
     w.max_overlap_ratio = unit.max_overlap_ratio
     w.dt_s = unit.dt_s
     return w
@@ -264,23 +271,6 @@ def bed_from_file(kind: str, n: int, path: Path, threads: int):
     return w
 
 
-def side_by_side_bed(kind: str, n: int, unit_path: Path, threads: int = 1):
-    """n / STACK_UNIT_GRAINS copies of the settled unit bed, each in its own cylinder (cylinder_axes), at rest."""
-    import numpy as np
-    import vtap_engine as ve
-
-    unit = ve.World.load(str(unit_path))
-    xyz, radii = np.array(unit.positions), np.array(unit.radii)
-    radius, _ = bed_geometry(kind, n)
-    axes = cylinder_axes(kind, n)
-    w, m = empty_bed(kind, radius, threads, axes)
-    for x, y in axes:  # copies in turn: each keeps the unit's (Morton) numbering
-        w.add_spheres(xyz + np.array([x, y, 0.0]), radii, material=m)
-    w.max_overlap_ratio = unit.max_overlap_ratio
-    w.dt_s = unit.dt_s
-    return w
-
-
 def renumber_bed(path: Path) -> None:
     """Rewrite a cached bed with its grains numbered along a Morton curve (World.sort_spatially), as vtap's
     insertion numbers them; beds poured before that, or mixed by a long pour, have touching grains far apart in
@@ -308,18 +298,12 @@ def pour(kind: str, n: int, path: Path, budget_s: float, threads: int, save_ever
     elif committed.exists():
         print(f"  from {committed}", flush=True)
         w = bed_from_file(kind, n, committed, threads)
-    elif is_stacked(kind, n):
+    elif is_stacked(kind, n) or is_side_by_side(kind, n):
         unit_path = path.with_name(f"{kind}_{STACK_UNIT_GRAINS}.vtap")
         if not unit_path.exists():
-            print(f"  stacking needs the {kind} {STACK_UNIT_GRAINS} bed first ...", flush=True)
+            print(f"  copies of the {kind} {STACK_UNIT_GRAINS} bed: that bed first ...", flush=True)
             pour(kind, STACK_UNIT_GRAINS, unit_path, budget_s, threads, save_every_s)
-        w = stacked_bed(kind, n, unit_path, threads)
-    elif is_side_by_side(kind, n):
-        unit_path = path.with_name(f"{kind}_{STACK_UNIT_GRAINS}.vtap")
-        if not unit_path.exists():
-            print(f"  the side-by-side bed needs the {kind} {STACK_UNIT_GRAINS} bed first ...", flush=True)
-            pour(kind, STACK_UNIT_GRAINS, unit_path, budget_s, threads, save_every_s)
-        w = side_by_side_bed(kind, n, unit_path, threads)
+        w = copied_bed(kind, n, unit_path, threads)
     else:
         w = new_bed(kind, n, threads)
     if kind == "mono":
