@@ -10,7 +10,7 @@ import threading
 
 from simulation_interfaces.msg import Result, SimulationState, SimulatorFeatures
 from simulation_interfaces.srv import GetSimulationState, ResetSimulation, SetSimulationState, StepSimulation
-from vtap_interfaces.action import RunTaps
+from vtap_interfaces.action import Pour, RunTaps
 
 from vtap_bringup.experiment_client import ExperimentClient
 
@@ -83,23 +83,35 @@ def test_a_peer_pauses_steps_simulates_cancels_stops_and_resets(lab, run_peer):
 def test_stepping_and_resetting_are_refused_while_a_pour_or_a_tap_program_runs(lab):
     response = lab.load_scenario(path=str(TINY))
     assert response.accepted, response.message
-    # the step request goes out from the pour's first feedback (so the pour is surely running: a fixed sleep raced
-    # the pour once the engine got faster), from a thread, since the feedback callback must return
+    # a pour that cannot settle (kinetic energy per grain below 1e-30 J) within its 1e4 s limit runs until cancelled,
+    # so the step request surely meets a running pour however fast the engine is (the tiny pour settles within the
+    # node's 0.25 s feedback period on a fast machine); it goes out from the first feedback, from a thread, since the
+    # feedback callback must return, and the pour is cancelled once the answer is in
+    endless_fill = {"material": "glass_softer", "count": 120,
+                    "settle": {"kinetic_energy_per_grain_j": 1e-30, "min_time_s": 0.08, "max_time_s": 1e4}}
     during_pour = {}
+    answered = threading.Event()
 
     def step_during_pour():
         during_pour["step"] = call(lab, StepSimulation, "step_simulation", StepSimulation.Request(steps=5)).result
+        answered.set()
 
     def on_pour_feedback(fb):
-        if not during_pour and fb.phase != "settled":
+        if not during_pour:
             during_pour["thread"] = threading.Thread(target=step_during_pour)
             during_pour["thread"].start()
 
-    status, _ = lab.pour(on_feedback=on_pour_feedback, timeout_s=120)
-    assert status == SUCCEEDED
+    status, result = lab.pour(Pour.Goal(fill_yaml=json.dumps(endless_fill)), on_feedback=on_pour_feedback,
+                              timeout_s=120, cancel=answered)
+    assert status == CANCELED, result.message
     during_pour["thread"].join(timeout=60)
     answer = during_pour["step"]
     assert answer.result == INCORRECT_STATE and "pour is running" in answer.error_message
+    # then a pour that settles, for the tap program
+    response = lab.load_scenario(path=str(TINY))
+    assert response.accepted, response.message
+    status, result = lab.pour()
+    assert status == SUCCEEDED and result.success, result.message
 
     seen = {}
 
