@@ -188,6 +188,13 @@ void bind_world(py::module_& m) {
                 p.rebuild_fraction = f;
                 w.set_detector_policy(p);
             })
+        .def_property(
+            "min_grains_per_slab", [](const World& w) { return w.detector_policy().min_grains_per_slab; },
+            [](World& w, std::size_t grains) {
+                vtap::DetectorPolicy p = w.detector_policy();
+                p.min_grains_per_slab = grains;
+                w.set_detector_policy(p);
+            })
         // ---- run ----
         .def("step", &World::step, py::arg("n") = 1, py::call_guard<py::gil_scoped_release>())
         // ---- state ----
@@ -342,6 +349,7 @@ void bind_world(py::module_& m) {
                  d["hidden_total"] = s.hidden_total;
                  d["steps_since_rebuild"] = s.steps_since_rebuild;
                  d["wide_builds"] = s.wide_builds;
+                 d["slabs_last_build"] = s.slabs_last_build;
                  d["displacement_budget_m"] = w.detector().displacement_budget_m();
                  return d;
              })

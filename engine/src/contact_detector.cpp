@@ -36,17 +36,22 @@ inline std::uint64_t pair_key(std::uint32_t a, std::uint32_t b) {
 
 // Sorted, duplicate-free pair list from unsorted keys (each edge shows up once per incident cell): a counting
 // sort by the first index, then a tiny sort inside each grain's bucket. O(keys) instead of O(keys log keys).
-std::vector<CandidatePair> dedupe_keys(const std::vector<std::uint64_t>& keys, std::size_t n) {
+std::vector<CandidatePair> dedupe_keys(const std::vector<std::vector<std::uint64_t>>& key_lists, std::size_t n) {
     std::vector<std::uint32_t> start(n + 1, 0);
-    for (std::uint64_t k : keys) ++start[(k >> 32) + 1];
+    std::size_t total = 0;
+    for (const auto& keys : key_lists) {
+        total += keys.size();
+        for (std::uint64_t k : keys) ++start[(k >> 32) + 1];
+    }
     for (std::size_t i = 0; i < n; ++i) start[i + 1] += start[i];
-    std::vector<std::uint32_t> second(keys.size());
+    std::vector<std::uint32_t> second(total);
     {
         std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
-        for (std::uint64_t k : keys) second[fill[k >> 32]++] = std::uint32_t(k & 0xffffffffu);
+        for (const auto& keys : key_lists)
+            for (std::uint64_t k : keys) second[fill[k >> 32]++] = std::uint32_t(k & 0xffffffffu);
     }
     std::vector<CandidatePair> out;
-    out.reserve(keys.size() / 3 + 16);
+    out.reserve(total / 3 + 16);
     for (std::size_t i = 0; i < n; ++i) {
         auto b = second.begin() + start[i], e = second.begin() + start[i + 1];
         std::sort(b, e);
@@ -56,7 +61,105 @@ std::vector<CandidatePair> dedupe_keys(const std::vector<std::uint64_t>& keys, s
     return out;
 }
 
+
+// The finite edges of one triangulation whose gap is below `limit`, as keys (with duplicates: an edge is shared by
+// ~5 cells). Cell by cell (each finite cell's 6 edges): a linear walk over CGAL's cell container, no per-vertex
+// neighbourhood search.
+void extract_pairs(const cgal::RegularTriangulation& rt, const double* xyz, const double* radii, double limit,
+                   std::vector<std::uint64_t>& keys) {
+    if (rt.dimension() == 3) {
+        keys.reserve(8 * rt.number_of_vertices());
+        static constexpr int kEdge[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
+        for (auto c = rt.finite_cells_begin(); c != rt.finite_cells_end(); ++c) {
+            std::uint32_t id[4];
+            for (int k = 0; k < 4; ++k) id[k] = c->vertex(k)->info();
+            for (const auto& e : kEdge) {
+                const std::uint32_t a = id[e[0]], b = id[e[1]];
+                if (within_reach(xyz, radii, a, b, limit)) keys.push_back(pair_key(a, b));
+            }
+        }
+    } else {
+        // Flat or collinear sets (a single layer on a plane, 2–3 grains): few grains, the edge iterator is fine.
+        for (auto e = rt.finite_edges_begin(); e != rt.finite_edges_end(); ++e) {
+            const std::uint32_t a = e->first->vertex(e->second)->info();
+            const std::uint32_t b = e->first->vertex(e->third)->info();
+            if (within_reach(xyz, radii, a, b, limit)) keys.push_back(pair_key(a, b));
+        }
+    }
+}
+
+// The members of a slab that are not vertices of its triangulation.
+std::vector<std::uint32_t> hidden_grains(const cgal::RegularTriangulation& rt, const std::vector<std::uint32_t>& members,
+                                         std::size_t n) {
+    std::vector<unsigned char> present(n, 0);
+    for (auto v = rt.finite_vertices_begin(); v != rt.finite_vertices_end(); ++v) present[v->info()] = 1;
+    std::vector<std::uint32_t> hidden;
+    for (std::uint32_t i : members)
+        if (!present[i]) hidden.push_back(i);
+    return hidden;
+}
+
 }  // namespace
+
+std::vector<std::vector<std::uint32_t>> slab_members(const double* xyz, const double* radii, std::size_t n,
+                                                     int slabs, double limit) {
+    std::vector<std::vector<std::uint32_t>> members;
+    if (slabs <= 1 || n < 2) {
+        members.emplace_back(n);
+        for (std::size_t i = 0; i < n; ++i) members[0][i] = std::uint32_t(i);
+        return members;
+    }
+    // cut along the longest side of the bounding box, at quantiles of the centres (equal home counts)
+    double lo[3], hi[3];
+    for (int a = 0; a < 3; ++a) lo[a] = std::numeric_limits<double>::infinity(), hi[a] = -lo[a];
+    double r_max = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+        for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], xyz[3 * i + a]), hi[a] = std::max(hi[a], xyz[3 * i + a]);
+        r_max = std::max(r_max, radii[i]);
+    }
+    int axis = 0;
+    for (int a = 1; a < 3; ++a)
+        if (hi[a] - lo[a] > hi[axis] - lo[axis]) axis = a;
+    std::vector<double> c(n);
+    for (std::size_t i = 0; i < n; ++i) c[i] = xyz[3 * i + axis];
+    std::vector<double> cut(slabs + 1);
+    cut[0] = -std::numeric_limits<double>::infinity();
+    cut[slabs] = std::numeric_limits<double>::infinity();
+    {
+        std::vector<double> sorted = c;
+        for (int s = 1; s < slabs; ++s) {
+            auto q = sorted.begin() + std::ptrdiff_t(n * std::size_t(s) / std::size_t(slabs));
+            std::nth_element(sorted.begin(), q, sorted.end());
+            cut[s] = *q;
+        }
+        std::sort(cut.begin(), cut.end());
+    }
+    auto home = [&](double x) {
+        return int(std::upper_bound(cut.begin() + 1, cut.end() - 1, x) - (cut.begin() + 1));
+    };
+    // The largest home grain within reach of each cut (2 r_max + limit), from either side: a pair (i, j) with i at
+    // home in slab s and j across the cut below it is closer than r_i + r_j + limit, so i lies within
+    // 2 r_max + limit of the cut and j within r_i + r_j + limit <= near_r + r_j + limit of it.
+    std::vector<double> near_below(slabs + 1, 0.0), near_above(slabs + 1, 0.0);  // per cut: largest r just below / above
+    const double band = 2.0 * r_max + limit;
+    for (std::size_t i = 0; i < n; ++i) {
+        const int s = home(c[i]);
+        if (s > 0 && c[i] < cut[s] + band) near_above[s] = std::max(near_above[s], radii[i]);
+        if (s + 1 < slabs && c[i] >= cut[s + 1] - band) near_below[s + 1] = std::max(near_below[s + 1], radii[i]);
+    }
+    members.resize(slabs);
+    for (auto& m : members) m.reserve(n / std::size_t(slabs) + n / 8);
+    for (std::size_t i = 0; i < n; ++i) {
+        const int s = home(c[i]);
+        members[s].push_back(std::uint32_t(i));
+        // also a member of every other slab whose near-cut grains it can reach
+        for (int t = s - 1; t >= 0 && c[i] - radii[i] - near_below[t + 1] - limit < cut[t + 1]; --t)
+            members[t].push_back(std::uint32_t(i));
+        for (int t = s + 1; t < slabs && c[i] + radii[i] + near_above[t] + limit >= cut[t]; ++t)
+            members[t].push_back(std::uint32_t(i));
+    }
+    return members;
+}
 
 double equal_sphere_budget_fraction(double max_overlap_ratio) {
     if (!(max_overlap_ratio > 0.0)) return 0.0;  // no guard: no bound on d_min
@@ -67,6 +170,8 @@ void DetectorPolicy::validate() const {
     if (!(rebuild_fraction > 0.0 && rebuild_fraction <= 0.5))
         throw std::invalid_argument("rebuild_fraction = " + std::to_string(rebuild_fraction) +
                                     " is out of range; allowed: 0 < rebuild_fraction <= 0.5 (of the smallest radius)");
+    if (min_grains_per_slab < 1)
+        throw std::invalid_argument("min_grains_per_slab = 0 is out of range; allowed: >= 1");
 }
 
 ContactDetector::ContactDetector(DetectorPolicy policy) : policy_(policy) { policy_.validate(); }
@@ -135,62 +240,70 @@ void ContactDetector::rebuild(const double* xyz, const double* radii, std::size_
     budget_m_ = n ? fraction * r_min : 0.0;
     const double limit = 2.0 * budget_m_;  // keep pairs that could close this gap before the next build
 
-    // ---- build ----
+    // ---- build: one triangulation per slab, the slabs in parallel ----
+    const int threads = threads_ > 0 ? threads_ : omp_get_max_threads();
+    const std::size_t fit = n / policy_.min_grains_per_slab;
+    const int wanted = static_cast<int>(std::min<std::size_t>(std::size_t(std::max(threads, 1)), fit));
+    const std::vector<std::vector<std::uint32_t>> slabs = slab_members(xyz, radii, n, wanted, limit);
+    const int pieces = static_cast<int>(slabs.size());
+    std::vector<std::unique_ptr<cgal::RegularTriangulation>> rts(slabs.size());
+    std::vector<std::string> errors(slabs.size());
+    auto guarded = [&errors](int s, auto&& work) {  // no exception may leave an OpenMP region
+        try {
+            work();
+        } catch (const std::exception& e) {
+            errors[s] = e.what();
+        }
+    };
+    auto rethrow = [&errors]() {
+        for (const std::string& e : errors)
+            if (!e.empty()) throw std::runtime_error("triangulation build failed: " + e);
+    };
     const auto t_build = Clock::now();
-    auto rt_owner = std::make_unique<cgal::RegularTriangulation>();
-    cgal::RegularTriangulation& rt = *rt_owner;
-    {
-        std::vector<std::pair<cgal::WeightedPoint3, std::uint32_t>> points;
-        points.reserve(n);
-        for (std::size_t i = 0; i < n; ++i)
-            points.emplace_back(cgal::WeightedPoint3(cgal::Point3(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]),
-                                                     radii[i] * radii[i]),
-                                std::uint32_t(i));
-        rt.insert(points.begin(), points.end());  // range insertion: spatial sort, then Delaunay-style insertion
-    }
+#pragma omp parallel for schedule(static, 1) num_threads(pieces) if (pieces > 1)
+    for (int s = 0; s < pieces; ++s)
+        guarded(s, [&] {
+            auto rt = std::make_unique<cgal::RegularTriangulation>();
+            std::vector<std::pair<cgal::WeightedPoint3, std::uint32_t>> points;
+            points.reserve(slabs[s].size());
+            for (std::uint32_t i : slabs[s])
+                points.emplace_back(cgal::WeightedPoint3(cgal::Point3(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]),
+                                                         radii[i] * radii[i]),
+                                    i);
+            rt->insert(points.begin(), points.end());  // range insertion: spatial sort, then Delaunay-style insertion
+            rts[s] = std::move(rt);
+        });
+    rethrow();
     stats_.build_s += seconds_since(t_build);
 
-    // ---- extract ----
+    // ---- extract: each slab's edges within reach, and its hidden grains ----
     const auto t_extract = Clock::now();
-    std::vector<std::uint64_t> keys;
-    if (rt.dimension() == 3) {
-        // Cell by cell (each finite cell's 6 edges): a linear walk over CGAL's cell container, no per-vertex
-        // neighbourhood search; duplicates (an edge is shared by ~5 cells) are removed by dedupe_keys.
-        keys.reserve(8 * n);
-        static constexpr int kEdge[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
-        for (auto c = rt.finite_cells_begin(); c != rt.finite_cells_end(); ++c) {
-            std::uint32_t id[4];
-            for (int k = 0; k < 4; ++k) id[k] = c->vertex(k)->info();
-            for (const auto& e : kEdge) {
-                const std::uint32_t a = id[e[0]], b = id[e[1]];
-                if (within_reach(xyz, radii, a, b, limit)) keys.push_back(pair_key(a, b));
-            }
-        }
-    } else {
-        // Flat or collinear sets (a single layer on a plane, 2–3 grains): few grains, the edge iterator is fine.
-        for (auto e = rt.finite_edges_begin(); e != rt.finite_edges_end(); ++e) {
-            const std::uint32_t a = e->first->vertex(e->second)->info();
-            const std::uint32_t b = e->first->vertex(e->third)->info();
-            if (within_reach(xyz, radii, a, b, limit)) keys.push_back(pair_key(a, b));
-        }
-    }
-
-    // Hidden vertices: grains that are not vertices of the triangulation.
-    std::vector<unsigned char> present(n, 0);
-    for (auto v = rt.finite_vertices_begin(); v != rt.finite_vertices_end(); ++v) present[v->info()] = 1;
+    std::vector<std::vector<std::uint64_t>> keys(slabs.size());
+    std::vector<std::vector<std::uint32_t>> hidden(slabs.size());
+#pragma omp parallel for schedule(static, 1) num_threads(pieces) if (pieces > 1)
+    for (int s = 0; s < pieces; ++s)
+        guarded(s, [&] {
+            extract_pairs(*rts[s], xyz, radii, limit, keys[s]);
+            hidden[s] = hidden_grains(*rts[s], slabs[s], n);
+        });
+    rethrow();
+    // A grain hidden in any slab: every grain within reach (brute force, O(N) per hidden grain).
     hidden_.clear();
-    for (std::size_t i = 0; i < n; ++i)
-        if (!present[i]) hidden_.push_back(std::uint32_t(i));
-    // Exact fallback: everything within reach of a hidden grain (brute force, O(N) per hidden grain).
+    for (const auto& h : hidden) hidden_.insert(hidden_.end(), h.begin(), h.end());
+    std::sort(hidden_.begin(), hidden_.end());
+    hidden_.erase(std::unique(hidden_.begin(), hidden_.end()), hidden_.end());
     for (std::uint32_t h : hidden_)
         for (std::size_t j = 0; j < n; ++j)
-            if (j != h && within_reach(xyz, radii, h, std::uint32_t(j), limit)) keys.push_back(pair_key(h, std::uint32_t(j)));
+            if (j != h && within_reach(xyz, radii, h, std::uint32_t(j), limit))
+                keys[0].push_back(pair_key(h, std::uint32_t(j)));
 
     pairs_ = dedupe_keys(keys, n);
     stats_.extract_s += seconds_since(t_extract);
     const auto t_free = Clock::now();
-    rt_owner.reset();  // freeing CGAL's cells is part of what a build costs
+#pragma omp parallel for schedule(static, 1) num_threads(pieces) if (pieces > 1)
+    for (int s = 0; s < pieces; ++s) rts[s].reset();  // freeing CGAL's cells is part of what a build costs
     stats_.build_s += seconds_since(t_free);
+    stats_.slabs_last_build = slabs.size();
 
     reference_xyz_.assign(xyz, xyz + 3 * n);
     reference_translation_ = translation;

@@ -67,9 +67,23 @@ double equal_sphere_budget_fraction(double max_overlap_ratio);
 // 1.03x slower with it (its rattling grains wander diffusively: only 1.5x fewer builds, for 33 % more candidates).
 inline constexpr double kWideBudgetBelowSteps = 150.0;
 
+// A build on several threads triangulates slabs of the grains, one per thread, instead of all of them (CGAL's own
+// parallel insertion gained nothing at these sizes, performance-facts.md). Slab s holds the grains at home in it
+// (centre between two cuts along the longest side of the bounding box, cut at quantiles: equal home counts) and every
+// grain that can reach one of them (gap < limit). A pair with a gap below the limit then lies wholly in its lower
+// grain's home slab, and an edge of the triangulation of all grains is an edge of the triangulation of any subset
+// holding both ends (removing points keeps an empty power sphere empty), so the slabs' edges, gap-filtered, are a
+// superset of the single build's list. Extra candidates never change results (a pair apart adds nothing), so any
+// thread count gives the same forces. Slabs of fewer than DetectorPolicy::min_grains_per_slab home grains are not
+// worth a thread. Returns `slabs` member lists (ascending indices; one list of all grains for slabs <= 1).
+std::vector<std::vector<std::uint32_t>> slab_members(const double* xyz, const double* radii, std::size_t n,
+                                                     int slabs, double limit);
+
 struct DetectorPolicy {
     // displacement budget = rebuild_fraction × smallest radius (see the header comment for why 0.1).
     double rebuild_fraction = 0.1;
+    // a build on T threads cuts the grains into min(T, n / min_grains_per_slab) slabs (see slab_members)
+    std::size_t min_grains_per_slab = 4096;
     void validate() const;
 };
 
@@ -82,6 +96,7 @@ struct DetectorStats {
     std::size_t hidden_last_build = 0;  // grains that were not vertices of the last triangulation
     std::size_t hidden_total = 0;       // summed over all builds
     std::uint64_t wide_builds = 0;      // builds that took the equal-sphere budget (see above)
+    std::size_t slabs_last_build = 0;   // triangulations the last build was cut into (see slab_members)
     double candidates_per_grain(std::size_t n) const { return n ? double(candidates) / double(n) : 0.0; }
 };
 

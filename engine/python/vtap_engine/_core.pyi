@@ -83,6 +83,8 @@ class World:
     threads: int                 # 0 = all cores
     rebuild_fraction: float      # detector displacement budget / smallest radius (default 0.1; equal spheres may
                                  # get a wider one, see contact_detector.hpp)
+    min_grains_per_slab: int     # a build on T threads triangulates min(T, n / this) slabs in parallel (default 4096;
+                                 # any value gives the same results, contact_detector.hpp)
 
     # ---- run ----
     def step(self, n: int = 1) -> None:
@@ -141,7 +143,8 @@ class World:
     def detector_stats(self) -> dict[str, float | int]:
         """rebuilds, build_s, extract_s (totals), candidates, candidates_per_grain, hidden_last_build,
         hidden_total, steps_since_rebuild, wide_builds (builds that took the wider, provably safe budget of equal
-        spheres), displacement_budget_m (of the last build)."""
+        spheres), slabs_last_build (triangulations the last build was cut into, one per thread for large beds),
+        displacement_budget_m (of the last build)."""
     def _draw_seed(self) -> int: ...
 
     # ---- checkpoint ----

@@ -123,12 +123,17 @@ struct OracleRun {
 // Pours the grains (placed loosely in the cylinder) under gravity, then one tap (the container rises 1 mm and comes
 // back at 0.2 m/s), comparing the engine's touching pairs with the oracle's after every step.
 OracleRun pour_and_tap_checked(const std::vector<double>& radii, double cyl_radius, double column_height_m,
-                               double pour_time_s, vtap::Rng& rng, const char* label) {
+                               double pour_time_s, vtap::Rng& rng, const char* label, int threads = 1,
+                               std::size_t min_grains_per_slab = vtap::DetectorPolicy{}.min_grains_per_slab) {
     const auto wall_clock0 = std::chrono::steady_clock::now();
     const std::size_t n = radii.size();
     const std::vector<double> xyz = place_in_cylinder(radii, cyl_radius, 0.0, column_height_m, rng);
-    // One thread: this test is about detection (thread invariance is tested elsewhere), and the CI machine is shared.
-    vtap::World world(vtap::ContactModel::hertz_mindlin, vtap::Vec3(0, 0, -9.81), 7, 1);
+    // One thread unless the build's slabs are under test: this test is about detection (thread invariance is tested
+    // elsewhere), and the CI machine is shared.
+    vtap::World world(vtap::ContactModel::hertz_mindlin, vtap::Vec3(0, 0, -9.81), 7, threads);
+    vtap::DetectorPolicy policy = world.detector_policy();
+    policy.min_grains_per_slab = min_grains_per_slab;
+    world.set_detector_policy(policy);
     // e = 0.7 keeps the step large (the stable limit needs more steps per contact for stronger damping).
     vtap::Material grain{2500.0, 1e7, 0.3, 0.7, 0.5, 0.0};
     const int m = world.add_material(grain);
@@ -195,6 +200,20 @@ TEST(ContactDetectorOracle, DensePolydisperseBedEveryStepMatchesCellList) {
     EXPECT_GT(run.stats.rebuilds, 20u);
     EXPECT_LT(run.stats.rebuilds, run.checked_steps / 3) << "rebuilt nearly every step: the stale list was never tested";
     EXPECT_EQ(run.stats.wide_builds, 0u) << "mixed sizes must keep the base budget";
+}
+
+// The same bed with every build cut into three slabs (three threads, slabs of >= 256 grains; see slab_members):
+// the slabs' lists must be as complete as one triangulation's.
+TEST(ContactDetectorOracle, DensePolydisperseBedBuiltInSlabsEveryStepMatchesCellList) {
+    const std::size_t n = 2000;
+    vtap::Rng rng(12345);
+    std::vector<double> radii(n);
+    for (auto& r : radii) r = 0.5 * rng.uniform(0.001, 0.005);
+    std::sort(radii.begin(), radii.end(), std::greater<double>());
+    const OracleRun run = pour_and_tap_checked(radii, 0.025, 0.052, 0.065, rng, "polydisperse 1-5 mm, 3 slabs", 3, 256);
+    EXPECT_EQ(run.stats.slabs_last_build, 3u);
+    EXPECT_GT(run.max_contacts, 3 * n / 2) << "the bed never became dense (coordination number > 3)";
+    EXPECT_GT(run.stats.rebuilds, 20u);
 }
 
 // Equal spheres: while the pour rebuilds often, the detector takes the wider budget whose safety is proven (not

@@ -56,13 +56,17 @@ def assert_identical(a, b):
 
 # Exact equality is the requirement: the per-pair loads are summed per grain in a fixed order. Lattice order keeps
 # most pairs inside a thread's block of grains; shuffled numbering sends them through slots; 3 threads make blocks
-# that split the lattice's rows unevenly.
-@pytest.mark.parametrize("shuffled, threads", [(False, 2), (True, 2), (False, 3)])
-def test_thread_count_invariance_bit_identical(shuffled, threads):
+# that split the lattice's rows unevenly. Slabs of 300 grains cut the triangulation builds into one per thread (a
+# superset of the single build's candidates: contact_detector.hpp), which must not change a bit either.
+@pytest.mark.parametrize("shuffled, threads, slab", [(False, 2, 4096), (True, 2, 4096), (False, 3, 4096),
+                                                     (False, 2, 300), (True, 3, 300)])
+def test_thread_count_invariance_bit_identical(shuffled, threads, slab):
     w1 = dense_lattice_world(threads=1, shuffled=shuffled)
     w2 = dense_lattice_world(threads=threads, shuffled=shuffled)
+    w2.min_grains_per_slab = slab
     w1.step(100)
     w2.step(100)
+    assert w2.detector_stats()["slabs_last_build"] == (threads if slab < 1000 else 1)
     assert w1.coordination_number() > 3.0  # the bed is dense: the test exercises the pair summation
     assert len(w1.wall_contacts()["particle"]) > 50
     assert_identical(state(w1), state(w2))
@@ -225,6 +229,8 @@ def test_bad_input_raises_value_error_naming_the_field():
         w.max_overlap_ratio = 0.0
     with pytest.raises(ValueError, match="rebuild_fraction"):
         w.rebuild_fraction = 2.0
+    with pytest.raises(ValueError, match="min_grains_per_slab"):
+        w.min_grains_per_slab = 0
     with pytest.raises(ValueError, match="t_s"):
         w.set_container_trajectory([0.0, 0.0], [0.0, 0.0], [0.0, 0.0])
     with pytest.raises(ValueError):
