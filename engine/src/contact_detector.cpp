@@ -185,19 +185,18 @@ void ContactDetector::set_policy(const DetectorPolicy& p) {
 bool ContactDetector::needs_rebuild(const double* xyz, std::size_t n, const Vec3& translation) const {
     if (!valid_ || n != reference_xyz_.size() / 3) return true;
     const Vec3 shift = translation - reference_translation_;
-    const double limit2 = budget_m_ * budget_m_;
     const double* ref = reference_xyz_.data();
     const long long count = static_cast<long long>(n);
-    double worst2 = 0.0;
+    LargestTwo worst;
     const int threads = threads_ > 0 ? threads_ : omp_get_max_threads();
-#pragma omp parallel for schedule(static) num_threads(threads) reduction(max : worst2)
+#pragma omp parallel for schedule(static) num_threads(threads) reduction(largest_two : worst)
     for (long long i = 0; i < count; ++i) {
         const double dx = xyz[3 * i] - ref[3 * i] - shift[0];
         const double dy = xyz[3 * i + 1] - ref[3 * i + 1] - shift[1];
         const double dz = xyz[3 * i + 2] - ref[3 * i + 2] - shift[2];
-        worst2 = std::max(worst2, dx * dx + dy * dy + dz * dz);
+        worst.add(dx * dx + dy * dy + dz * dz);
     }
-    return worst2 > limit2;
+    return exceeds_budget(worst);
 }
 
 bool ContactDetector::update(const double* xyz, const double* radii, std::size_t n, const Vec3& translation) {
@@ -209,9 +208,9 @@ bool ContactDetector::update(const double* xyz, const double* radii, std::size_t
     return false;
 }
 
-bool ContactDetector::update_with_displacement(double worst_displacement_sq, const double* xyz, const double* radii,
-                                               std::size_t n, const Vec3& translation) {
-    if (!valid_for(n) || worst_displacement_sq > budget_m_ * budget_m_) {
+bool ContactDetector::update_with_displacement(const LargestTwo& worst_displacement_sq, const double* xyz,
+                                               const double* radii, std::size_t n, const Vec3& translation) {
+    if (!valid_for(n) || exceeds_budget(worst_displacement_sq)) {
         rebuild(xyz, radii, n, translation);
         return true;
     }

@@ -258,14 +258,14 @@ void World::rebuild_pair_structures() {
 }
 
 void World::build_wall_candidates() {
-    // A grain can only touch a wall before the next rebuild if it is within r + budget of it now: between rebuilds
-    // every grain moves at most `budget` relative to the container (the detector's trigger), and the walls are fixed
-    // in the container frame. Twice the budget is used for margin. Walls are tested in id order, so the per-grain
-    // order of wall contacts (and of the force sum) is fixed.
+    // A grain can only touch a wall before the next rebuild if it is within r + d of it now, d the farthest a grain
+    // moves relative to the container between rebuilds (max_displacement_m, the detector's trigger), the walls being
+    // fixed in the container frame. 1.5 d is used, for margin. Walls are tested in id order, so the per-grain order
+    // of wall contacts (and of the force sum) is fixed.
     const std::size_t n = particles_.size();
     wall_candidate_start_.assign(n + 1, 0);
     wall_candidates_.clear();
-    const double reach = 2.0 * detector_.displacement_budget_m();
+    const double reach = 1.5 * detector_.max_displacement_m();
     const Vec3 offset = trajectory_.offset_m(time_s_);
     int max_out = 1;
     for (const auto& wall : walls_) max_out = std::max(max_out, wall->max_contacts_per_sphere());
@@ -726,10 +726,11 @@ void World::run_steps(std::uint64_t n_steps) {
         if (!old_z.empty())
             for (std::size_t i = 0; i < n; ++i) old_z[i] = P.position_m[3 * i + 2] - offset_before[2];
 
-        // half kick + drift; on the way: the lowest grain with a non-finite position, and the largest displacement
-        // relative to the container since the last detector build (the rebuild trigger, see contact_detector.hpp)
+        // half kick + drift; on the way: the lowest grain with a non-finite position, and the two largest
+        // displacements relative to the container since the last detector build (the rebuild trigger, see
+        // contact_detector.hpp)
         std::size_t bad_x = n;
-        double worst2 = 0.0;
+        LargestTwo worst2;
         const bool track = detector_.valid_for(n);
         const Vec3 offset_after = trajectory_.offset_m(saved_time + dt);
         const Vec3 shift = offset_after - detector_.reference_translation_m();
@@ -742,7 +743,7 @@ void World::run_steps(std::uint64_t n_steps) {
             const double* inv_m = P.inverse_mass_pkg.data();
             const double* inertia = P.moment_of_inertia_kgm2.data();
             const double* ref = track ? detector_.reference_xyz() : nullptr;
-#pragma omp parallel for schedule(static) num_threads(threads) reduction(min : bad_x) reduction(max : worst2)
+#pragma omp parallel for schedule(static) num_threads(threads) reduction(min : bad_x) reduction(largest_two : worst2)
             for (long long i = 0; i < count; ++i) {
                 const double a = half * inv_m[i];
                 const double b = half / inertia[i];
@@ -758,7 +759,7 @@ void World::run_steps(std::uint64_t n_steps) {
                     const double dx = x[3 * i] - ref[3 * i] - shift[0];
                     const double dy = x[3 * i + 1] - ref[3 * i + 1] - shift[1];
                     const double dz = x[3 * i + 2] - ref[3 * i + 2] - shift[2];
-                    worst2 = std::max(worst2, dx * dx + dy * dy + dz * dz);
+                    worst2.add(dx * dx + dy * dy + dz * dz);
                 }
             }
         }

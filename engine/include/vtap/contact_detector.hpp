@@ -5,10 +5,11 @@
 // its cost does not depend on the size ratio (35:5:1 mixes put hundreds of fines in one cell of the largest size).
 //
 // What one build produces: ONE flat, sorted (i < j) list of candidate pairs, taken from the finite edges and kept
-// only if their gap |ci − cj| − ri − rj at build time is below 2 × displacement_budget. Between builds every grain's
-// displacement relative to the common translation stays ≤ displacement_budget (that is the rebuild trigger), so any
-// pair's centre distance changes by at most 2 × budget: a pair whose gap was ≥ 2 × budget cannot touch before the
-// next build. Testing the stored list costs tens of ns per grain; re-walking CGAL's structure would cost µs.
+// only if their gap |ci − cj| − ri − rj at build time is below 2 × displacement_budget. Between builds the two grains
+// that moved most (relative to the common translation) have moved ≤ 2 × displacement_budget together (that is the
+// rebuild trigger), so any pair's centre distance changes by at most 2 × budget: a pair whose gap was ≥ 2 × budget
+// cannot touch before the next build. Testing the stored list costs tens of ns per grain; re-walking CGAL's
+// structure would cost µs.
 // Extraction walks CGAL's finite-cell container once (each cell's six edges, gap-filtered on the spot) and removes
 // the duplicates (an edge is shared by ~5 cells) with a counting sort by first index: a linear pass with no
 // per-vertex neighbourhood search. Measured here: ~0.2 × the build time (CGAL's edge iterator or a vertex-by-vertex
@@ -22,14 +23,20 @@
 // vertices (via the vertex info); each unmarked ("hidden") grain gets every grain within reach (gap < 2 × budget)
 // as a candidate by an exact brute-force search (O(N) each; they are ~1 per 50k grains in 35:5:1 packings).
 //
-// Rebuild policy: rebuild when max_i |d_i − T| > displacement_budget = rebuild_fraction × r_min, where d_i is grain
-// i's displacement since the last build and T the common translation since then (the world passes the rigid
-// container displacement: a rigid translation of all grains leaves the regular triangulation unchanged, so a bed
-// riding on the tapping plate must not trigger rebuilds). With the default fraction 0.1 any pair's relative
-// displacement stays < 0.2 r_min, the stale-triangulation margin measured safe (no missed contact; notes,
-// performance-facts.md). The margin is empirical for mixed sizes: the oracle test (tests/cpp/test_contact_detector_oracle.cpp)
-// checks it against an independent search on a dense polydisperse bed at every step. Also rebuild when grains are
-// added or removed (the caller calls invalidate(), and a changed count forces a build).
+// Rebuild policy: rebuild when |d_a − T| + |d_b − T| > 2 × displacement_budget, where a and b are the two grains
+// that moved most, d_i is grain i's displacement since the last build, T the common translation since then (the
+// world passes the rigid container displacement: a rigid translation of all grains leaves the regular triangulation
+// unchanged, so a bed riding on the tapping plate must not trigger rebuilds), and displacement_budget =
+// rebuild_fraction × r_min. A pair's gap closes by at most the sum of its grains' displacements, which the two
+// largest bound: the same guarantee as "every grain within the budget", without waiting for the second-fastest grain
+// to catch up with a lone rattler (in a settled 1e4 bed the old per-grain trigger fired at ~0.6 budget for the
+// runner-up: ~1.2x longer intervals, performance.md). With the default fraction 0.1 any pair's relative
+// displacement stays < 0.2 r_min, the stale-triangulation margin measured safe (no missed contact while every grain
+// moved up to 0.2 r_min at random, i.e. pairs up to 0.4 r_min; notes, performance-facts.md). The margin is empirical
+// for mixed sizes: the oracle test (tests/cpp/test_contact_detector_oracle.cpp) checks it against an independent
+// search on a dense polydisperse bed at every step. A single grain may move up to 2 × budget (max_displacement_m()),
+// which is what the world's wall-contact lists allow for. Also rebuild when grains are added or removed (the caller
+// calls invalidate(), and a changed count forces a build).
 //
 // Equal spheres get a wider budget when it pays, and it is provably safe: for equal weights the triangulation is the
 // Delaunay one, and a pair closer than sqrt(2) x (the smallest centre distance d_min) is always a Delaunay edge (a
@@ -44,6 +51,7 @@
 // schedule never changes results (a candidate out of contact adds nothing), only the cost.
 #pragma once
 
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -51,6 +59,28 @@
 #include "vtap/vec3.hpp"
 
 namespace vtap {
+
+// The two largest of a set of squared displacements (first >= second), the rebuild trigger's input; an OpenMP
+// reduction (largest_two) merges the threads' pairs, whose result does not depend on the split.
+struct LargestTwo {
+    double first = 0.0;
+    double second = 0.0;
+    void add(double v) {
+        if (v > second) {
+            if (v > first) {
+                second = first;
+                first = v;
+            } else {
+                second = v;
+            }
+        }
+    }
+    void merge(const LargestTwo& o) {
+        add(o.first);
+        add(o.second);
+    }
+};
+#pragma omp declare reduction(largest_two : vtap::LargestTwo : omp_out.merge(omp_in)) initializer(omp_priv = vtap::LargestTwo())
 
 struct CandidatePair {
     std::uint32_t i;  // i < j
@@ -122,10 +152,10 @@ public:
     // Returns true when a build happened. Positions must be finite (the world checks before calling).
     bool update(const double* xyz, const double* radii, std::size_t n, const Vec3& common_translation_m);
 
-    // Same, for a caller that already measured max_i |d_i - T|^2 while moving the grains (saves a pass over them):
-    // worst_displacement_sq must be computed against reference_xyz() and reference_translation_m().
-    bool update_with_displacement(double worst_displacement_sq, const double* xyz, const double* radii, std::size_t n,
-                                  const Vec3& common_translation_m);
+    // Same, for a caller that already measured the two largest |d_i - T|^2 while moving the grains (saves a pass over
+    // them): computed against reference_xyz() and reference_translation_m().
+    bool update_with_displacement(const LargestTwo& worst_displacement_sq, const double* xyz, const double* radii,
+                                  std::size_t n, const Vec3& common_translation_m);
     bool valid_for(std::size_t n) const { return valid_ && reference_xyz_.size() == 3 * n; }
     const double* reference_xyz() const { return reference_xyz_.data(); }
     const Vec3& reference_translation_m() const { return reference_translation_; }
@@ -137,6 +167,12 @@ public:
     const std::vector<std::uint32_t>& hidden_last_build() const { return hidden_; }
     const DetectorStats& stats() const { return stats_; }
     double displacement_budget_m() const { return budget_m_; }
+    // The farthest a single grain can move (relative to the common translation) before the trigger fires.
+    double max_displacement_m() const { return 2.0 * budget_m_; }
+    // True when the two largest displacements (squared) exceed the budget together.
+    bool exceeds_budget(const LargestTwo& worst_displacement_sq) const {
+        return std::sqrt(worst_displacement_sq.first) + std::sqrt(worst_displacement_sq.second) > 2.0 * budget_m_;
+    }
 
 private:
     bool needs_rebuild(const double* xyz, std::size_t n, const Vec3& translation) const;

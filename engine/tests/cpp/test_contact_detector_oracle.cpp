@@ -1,7 +1,7 @@
 // Contact detection against an independent oracle.
 //
-// The detector keeps a stale triangulation between rebuilds (rebuild when a grain has moved 0.1 r_min relative to
-// the container); whether that misses contacts in a dense polydisperse bed is an empirical question, so this test
+// The detector keeps a stale triangulation between rebuilds (rebuild when the two grains that moved most have moved
+// 0.2 r_min together, relative to the container); whether that misses contacts in a dense polydisperse bed is an empirical question, so this test
 // pours one (2000 grains, diameters uniform in 1–5 mm, in a cylinder), then taps it, and at EVERY step compares the
 // engine's set of touching grain pairs with a plain cell list written here. Tolerance: none — the two sets must be
 // identical (a missed contact is a grain passing through another; a spurious one a force from nowhere).
@@ -288,9 +288,41 @@ TEST(ContactDetectorPolicy, RigidTranslationWithContainerDoesNotRebuild) {
     for (std::size_t i = 0; i < radii.size(); ++i) moved[3 * i + 2] += 0.005;  // 5 r: far beyond the budget
     EXPECT_FALSE(detector.update(moved.data(), radii.data(), radii.size(), vtap::Vec3(0, 0, 0.015)));
     EXPECT_EQ(detector.stats().rebuilds, rebuilds);
-    // ... but one grain moving relative to the rest by more than 0.1 r does.
-    moved[2] += 0.11e-3;
+    // ... but grains moving relative to the rest do, once the two that moved most have moved more than 2 x the
+    // budget (0.1 r) together: a lone grain up to 0.2 r, or two grains beyond 0.1 r each.
+    ASSERT_DOUBLE_EQ(detector.displacement_budget_m(), 0.1e-3);
+    moved[2] += 0.19e-3;
+    EXPECT_FALSE(detector.update(moved.data(), radii.data(), radii.size(), vtap::Vec3(0, 0, 0.015)));
+    moved[3 * 7] += 0.011e-3;  // a second grain: 0.19 + 0.011 > 0.2
     EXPECT_TRUE(detector.update(moved.data(), radii.data(), radii.size(), vtap::Vec3(0, 0, 0.015)));
+    std::vector<double> two = moved;  // from the new build: two grains at 0.11 r each
+    two[3 * 3] -= 0.11e-3;
+    two[3 * 9 + 1] += 0.105e-3;
+    EXPECT_TRUE(detector.update(two.data(), radii.data(), radii.size(), vtap::Vec3(0, 0, 0.015)));
+    std::vector<double> lone = two;  // from that build: one grain at 0.21 r
+    lone[3 * 4 + 2] += 0.21e-3;
+    EXPECT_TRUE(detector.update(lone.data(), radii.data(), radii.size(), vtap::Vec3(0, 0, 0.015)));
+    EXPECT_DOUBLE_EQ(detector.max_displacement_m(), 0.2e-3);
     // and a changed grain count always rebuilds
     EXPECT_TRUE(detector.update(moved.data(), radii.data(), radii.size() - 1, vtap::Vec3(0, 0, 0.015)));
+}
+
+// The trigger's reduction: the two largest values whatever the order and the split between threads.
+TEST(ContactDetectorPolicy, LargestTwoIsOrderAndSplitIndependent) {
+    const std::vector<double> v = {0.3, 4.0, 1.0, 4.0, 2.5, 0.0, 3.9};
+    vtap::LargestTwo all;
+    for (double x : v) all.add(x);
+    EXPECT_EQ(all.first, 4.0);
+    EXPECT_EQ(all.second, 4.0);  // a tie counts twice: two grains at the same distance
+    for (std::size_t cut = 0; cut <= v.size(); ++cut) {
+        vtap::LargestTwo a, b;
+        for (std::size_t k = 0; k < v.size(); ++k) (k < cut ? a : b).add(v[k]);
+        b.merge(a);
+        EXPECT_EQ(b.first, 4.0);
+        EXPECT_EQ(b.second, 4.0);
+    }
+    vtap::LargestTwo lone;
+    for (double x : {0.5, 9.0, 0.25}) lone.add(x);
+    EXPECT_EQ(lone.first, 9.0);
+    EXPECT_EQ(lone.second, 0.5);
 }

@@ -387,15 +387,18 @@ def test_the_wide_budget_of_equal_spheres_rebuilds_less_and_changes_no_bit():
     # The guard 0.6 leaves no provable equal-sphere budget (it needs g < 2 - sqrt(2)): the base budget 0.1 r. The
     # pour never overlaps 0.1 r, so the two worlds compute the same physics; a candidate out of contact adds
     # nothing, so they must agree bit for bit while the guarded one rebuilds far less often.
-    # 0.1 s: the column lands and packs (measured: Z = 3.1, 115 rebuilds against 334, 93 of them wide)
+    # 0.1 s: the column lands and packs (measured: Z = 3.2, 116 rebuilds against 330, 91 of them wide)
     wide, base = equal_sphere_pour(0.1), equal_sphere_pour(0.6)
     steps = int(0.1 / wide.dt_s)
-    wide.step(steps)
-    base.step(steps)
+    budgets = set()  # the wide budget while the column falls; the base one may come back once the bed is quiet
+    for _ in range(20):
+        wide.step(steps // 20)
+        base.step(steps // 20)
+        budgets.add(round(wide.detector_stats()["displacement_budget_m"], 12))
     assert_identical(state(wide), state(base))
     assert wide.coordination_number() > 2.5
     sw, sb = wide.detector_stats(), base.detector_stats()
     assert sb["wide_builds"] == 0 and sw["wide_builds"] > 0
-    assert sw["displacement_budget_m"] == pytest.approx(0.98 * 0.5 * (math.sqrt(2) * 1.9 - 2) * 1e-3)
+    assert round(0.98 * 0.5 * (math.sqrt(2) * 1.9 - 2) * 1e-3, 12) in budgets, budgets
     assert sw["rebuilds"] < 0.5 * sb["rebuilds"], (sw["rebuilds"], sb["rebuilds"])  # 2.9x fewer measured
     assert max(c for c in wide.contacts()["overlap_m"]) < 0.1e-3
