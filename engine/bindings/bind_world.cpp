@@ -350,6 +350,7 @@ void bind_world(py::module_& m) {
                  d["steps_since_rebuild"] = s.steps_since_rebuild;
                  d["wide_builds"] = s.wide_builds;
                  d["slabs_last_build"] = s.slabs_last_build;
+                 d["triangulated_last_build"] = s.triangulated_last_build;
                  d["displacement_budget_m"] = w.detector().displacement_budget_m();
                  return d;
              })

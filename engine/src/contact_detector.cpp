@@ -65,8 +65,13 @@ std::vector<CandidatePair> dedupe_keys(const std::vector<std::vector<std::uint64
 // The finite edges of one triangulation whose gap is below `limit`, as keys (with duplicates: an edge is shared by
 // ~5 cells). Cell by cell (each finite cell's 6 edges): a linear walk over CGAL's cell container, no per-vertex
 // neighbourhood search.
+// With several slabs, a slab keeps only the pairs whose lower grain is at home in it (`owner`): every such pair lies
+// wholly in that slab (see slab_members), so no pair is lost and none is kept twice across slabs.
 void extract_pairs(const cgal::RegularTriangulation& rt, const double* xyz, const double* radii, double limit,
-                   std::vector<std::uint64_t>& keys) {
+                   const std::uint16_t* home, std::uint16_t owner, std::vector<std::uint64_t>& keys) {
+    auto keep = [&](std::uint32_t a, std::uint32_t b) {
+        return home[std::min(a, b)] == owner && within_reach(xyz, radii, a, b, limit);
+    };
     if (rt.dimension() == 3) {
         keys.reserve(8 * rt.number_of_vertices());
         static constexpr int kEdge[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
@@ -75,7 +80,7 @@ void extract_pairs(const cgal::RegularTriangulation& rt, const double* xyz, cons
             for (int k = 0; k < 4; ++k) id[k] = c->vertex(k)->info();
             for (const auto& e : kEdge) {
                 const std::uint32_t a = id[e[0]], b = id[e[1]];
-                if (within_reach(xyz, radii, a, b, limit)) keys.push_back(pair_key(a, b));
+                if (keep(a, b)) keys.push_back(pair_key(a, b));
             }
         }
     } else {
@@ -83,9 +88,27 @@ void extract_pairs(const cgal::RegularTriangulation& rt, const double* xyz, cons
         for (auto e = rt.finite_edges_begin(); e != rt.finite_edges_end(); ++e) {
             const std::uint32_t a = e->first->vertex(e->second)->info();
             const std::uint32_t b = e->first->vertex(e->third)->info();
-            if (within_reach(xyz, radii, a, b, limit)) keys.push_back(pair_key(a, b));
+            if (keep(a, b)) keys.push_back(pair_key(a, b));
         }
     }
+}
+
+// The slabs' sorted pair lists (each holding the pairs of its own home grains) interleaved into one sorted list: grain
+// i's pairs all come from the slab i is at home in.
+std::vector<CandidatePair> merge_by_home(const std::vector<std::vector<CandidatePair>>& lists,
+                                         const std::vector<std::uint16_t>& home) {
+    if (lists.size() == 1) return lists[0];
+    std::size_t total = 0;
+    for (const auto& l : lists) total += l.size();
+    std::vector<CandidatePair> out;
+    out.reserve(total);
+    std::vector<std::size_t> at(lists.size(), 0);
+    for (std::size_t i = 0; i < home.size(); ++i) {
+        const auto& l = lists[home[i]];
+        std::size_t& k = at[home[i]];
+        while (k < l.size() && l[k].i == i) out.push_back(l[k++]);
+    }
+    return out;
 }
 
 // The members of a slab that are not vertices of its triangulation.
@@ -102,8 +125,10 @@ std::vector<std::uint32_t> hidden_grains(const cgal::RegularTriangulation& rt, c
 }  // namespace
 
 std::vector<std::vector<std::uint32_t>> slab_members(const double* xyz, const double* radii, std::size_t n,
-                                                     int slabs, double limit) {
+                                                     int slabs, double limit, std::vector<std::uint16_t>* home_of) {
     std::vector<std::vector<std::uint32_t>> members;
+    slabs = std::min(slabs, int(std::numeric_limits<std::uint16_t>::max()));
+    if (home_of) home_of->assign(n, 0);
     if (slabs <= 1 || n < 2) {
         members.emplace_back(n);
         for (std::size_t i = 0; i < n; ++i) members[0][i] = std::uint32_t(i);
@@ -151,6 +176,7 @@ std::vector<std::vector<std::uint32_t>> slab_members(const double* xyz, const do
     for (auto& m : members) m.reserve(n / std::size_t(slabs) + n / 8);
     for (std::size_t i = 0; i < n; ++i) {
         const int s = home(c[i]);
+        if (home_of) (*home_of)[i] = std::uint16_t(s);
         members[s].push_back(std::uint32_t(i));
         // also a member of every other slab whose near-cut grains it can reach
         for (int t = s - 1; t >= 0 && c[i] - radii[i] - near_below[t + 1] - limit < cut[t + 1]; --t)
@@ -243,7 +269,14 @@ void ContactDetector::rebuild(const double* xyz, const double* radii, std::size_
     const int threads = threads_ > 0 ? threads_ : omp_get_max_threads();
     const std::size_t fit = n / policy_.min_grains_per_slab;
     const int wanted = static_cast<int>(std::min<std::size_t>(std::size_t(std::max(threads, 1)), fit));
-    const std::vector<std::vector<std::uint32_t>> slabs = slab_members(xyz, radii, n, wanted, limit);
+    std::vector<std::uint16_t> home;
+    std::vector<std::vector<std::uint32_t>> slabs = slab_members(xyz, radii, n, wanted, limit, &home);
+    std::size_t largest = 0;
+    for (const auto& m : slabs) largest = std::max(largest, m.size());
+    if (slabs.size() > 1 && double(largest) > kMaxSlabShare * double(n))
+        slabs = slab_members(xyz, radii, n, 1, limit, &home);  // the halos would eat the parallel gain
+    stats_.triangulated_last_build = 0;
+    for (const auto& m : slabs) stats_.triangulated_last_build += m.size();
     const int pieces = static_cast<int>(slabs.size());
     std::vector<std::unique_ptr<cgal::RegularTriangulation>> rts(slabs.size());
     std::vector<std::string> errors(slabs.size());
@@ -275,28 +308,36 @@ void ContactDetector::rebuild(const double* xyz, const double* radii, std::size_
     rethrow();
     stats_.build_s += seconds_since(t_build);
 
-    // ---- extract: each slab's edges within reach, and its hidden grains ----
+    // ---- extract: each slab's edges within reach (those of its home grains), sorted and deduplicated, and its
+    // hidden grains; then the slabs' lists interleaved ----
     const auto t_extract = Clock::now();
-    std::vector<std::vector<std::uint64_t>> keys(slabs.size());
+    std::vector<std::vector<CandidatePair>> lists(slabs.size());
     std::vector<std::vector<std::uint32_t>> hidden(slabs.size());
 #pragma omp parallel for schedule(static, 1) num_threads(pieces) if (pieces > 1)
     for (int s = 0; s < pieces; ++s)
         guarded(s, [&] {
-            extract_pairs(*rts[s], xyz, radii, limit, keys[s]);
+            std::vector<std::vector<std::uint64_t>> keys(1);
+            extract_pairs(*rts[s], xyz, radii, limit, home.data(), std::uint16_t(s), keys[0]);
+            lists[s] = dedupe_keys(keys, n);
             hidden[s] = hidden_grains(*rts[s], slabs[s], n);
         });
     rethrow();
-    // A grain hidden in any slab: every grain within reach (brute force, O(N) per hidden grain).
+    pairs_ = merge_by_home(lists, home);
+    // A grain hidden in any slab: every grain within reach (brute force, O(N) per hidden grain), merged in.
     hidden_.clear();
     for (const auto& h : hidden) hidden_.insert(hidden_.end(), h.begin(), h.end());
     std::sort(hidden_.begin(), hidden_.end());
     hidden_.erase(std::unique(hidden_.begin(), hidden_.end()), hidden_.end());
-    for (std::uint32_t h : hidden_)
-        for (std::size_t j = 0; j < n; ++j)
-            if (j != h && within_reach(xyz, radii, h, std::uint32_t(j), limit))
-                keys[0].push_back(pair_key(h, std::uint32_t(j)));
-
-    pairs_ = dedupe_keys(keys, n);
+    if (!hidden_.empty()) {
+        std::vector<std::vector<std::uint64_t>> keys(1);
+        keys[0].reserve(pairs_.size() + 64 * hidden_.size());
+        for (const auto& pr : pairs_) keys[0].push_back(pair_key(pr.i, pr.j));
+        for (std::uint32_t h : hidden_)
+            for (std::size_t j = 0; j < n; ++j)
+                if (j != h && within_reach(xyz, radii, h, std::uint32_t(j), limit))
+                    keys[0].push_back(pair_key(h, std::uint32_t(j)));
+        pairs_ = dedupe_keys(keys, n);
+    }
     stats_.extract_s += seconds_since(t_extract);
     const auto t_free = Clock::now();
 #pragma omp parallel for schedule(static, 1) num_threads(pieces) if (pieces > 1)

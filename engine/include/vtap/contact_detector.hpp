@@ -105,9 +105,16 @@ inline constexpr double kWideBudgetBelowSteps = 150.0;
 // holding both ends (removing points keeps an empty power sphere empty), so the slabs' edges, gap-filtered, are a
 // superset of the single build's list. Extra candidates never change results (a pair apart adds nothing), so any
 // thread count gives the same forces. Slabs of fewer than DetectorPolicy::min_grains_per_slab home grains are not
-// worth a thread. Returns `slabs` member lists (ascending indices; one list of all grains for slabs <= 1).
+// worth a thread. Returns `slabs` member lists (ascending indices; one list of all grains for slabs <= 1) and, in
+// home_of if given, each grain's home slab. Each slab keeps the pairs whose lower grain is at home in it: no pair is
+// extracted twice, and the slabs sort their lists in parallel.
+// A slab holding more than this share of all grains (a cut next to a grain much larger than the rest: its halo
+// spans that grain's reach) leaves too little to gain: one triangulation instead. Two 2-thread builds of the
+// tri-modal 1e4 bed (one 21 mm grain in a 28 mm cylinder) ran no faster cut in two than whole.
+inline constexpr double kMaxSlabShare = 0.7;
 std::vector<std::vector<std::uint32_t>> slab_members(const double* xyz, const double* radii, std::size_t n,
-                                                     int slabs, double limit);
+                                                     int slabs, double limit,
+                                                     std::vector<std::uint16_t>* home_of = nullptr);
 
 struct DetectorPolicy {
     // displacement budget = rebuild_fraction × smallest radius (see the header comment for why 0.1).
@@ -127,6 +134,7 @@ struct DetectorStats {
     std::size_t hidden_total = 0;       // summed over all builds
     std::uint64_t wide_builds = 0;      // builds that took the equal-sphere budget (see above)
     std::size_t slabs_last_build = 0;   // triangulations the last build was cut into (see slab_members)
+    std::size_t triangulated_last_build = 0;  // grains in them (n for one; more with the slabs' halos)
     double candidates_per_grain(std::size_t n) const { return n ? double(candidates) / double(n) : 0.0; }
 };
 

@@ -144,6 +144,7 @@ class World:
         """rebuilds, build_s, extract_s (totals), candidates, candidates_per_grain, hidden_last_build,
         hidden_total, steps_since_rebuild, wide_builds (builds that took the wider, provably safe budget of equal
         spheres), slabs_last_build (triangulations the last build was cut into, one per thread for large beds),
+        triangulated_last_build (grains in them: n, or more with the slabs' halos),
         displacement_budget_m (of the last build)."""
     def _draw_seed(self) -> int: ...
 
