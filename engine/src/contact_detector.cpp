@@ -65,12 +65,12 @@ std::vector<CandidatePair> dedupe_keys(const std::vector<std::vector<std::uint64
 // The finite edges of one triangulation whose gap is below `limit`, as keys (with duplicates: an edge is shared by
 // ~5 cells). Cell by cell (each finite cell's 6 edges): a linear walk over CGAL's cell container, no per-vertex
 // neighbourhood search.
-// With several slabs, a slab keeps only the pairs whose lower grain is at home in it (`owner`): every such pair lies
-// wholly in that slab (see slab_members), so no pair is lost and none is kept twice across slabs.
+// With several slabs (home given), a slab keeps only the pairs whose lower grain is at home in it (`owner`): every
+// such pair lies wholly in that slab (see slab_members), so no pair is lost and none is kept twice across slabs.
 void extract_pairs(const cgal::RegularTriangulation& rt, const double* xyz, const double* radii, double limit,
                    const std::uint16_t* home, std::uint16_t owner, std::vector<std::uint64_t>& keys) {
     auto keep = [&](std::uint32_t a, std::uint32_t b) {
-        return home[std::min(a, b)] == owner && within_reach(xyz, radii, a, b, limit);
+        return (home == nullptr || home[std::min(a, b)] == owner) && within_reach(xyz, radii, a, b, limit);
     };
     if (rt.dimension() == 3) {
         keys.reserve(8 * rt.number_of_vertices());
@@ -317,7 +317,7 @@ void ContactDetector::rebuild(const double* xyz, const double* radii, std::size_
     for (int s = 0; s < pieces; ++s)
         guarded(s, [&] {
             std::vector<std::vector<std::uint64_t>> keys(1);
-            extract_pairs(*rts[s], xyz, radii, limit, home.data(), std::uint16_t(s), keys[0]);
+            extract_pairs(*rts[s], xyz, radii, limit, pieces > 1 ? home.data() : nullptr, std::uint16_t(s), keys[0]);
             lists[s] = dedupe_keys(keys, n);
             hidden[s] = hidden_grains(*rts[s], slabs[s], n);
         });
