@@ -36,22 +36,17 @@ inline std::uint64_t pair_key(std::uint32_t a, std::uint32_t b) {
 
 // Sorted, duplicate-free pair list from unsorted keys (each edge shows up once per incident cell): a counting
 // sort by the first index, then a tiny sort inside each grain's bucket. O(keys) instead of O(keys log keys).
-std::vector<CandidatePair> dedupe_keys(const std::vector<std::vector<std::uint64_t>>& key_lists, std::size_t n) {
+std::vector<CandidatePair> dedupe_keys(const std::vector<std::uint64_t>& keys, std::size_t n) {
     std::vector<std::uint32_t> start(n + 1, 0);
-    std::size_t total = 0;
-    for (const auto& keys : key_lists) {
-        total += keys.size();
-        for (std::uint64_t k : keys) ++start[(k >> 32) + 1];
-    }
+    for (std::uint64_t k : keys) ++start[(k >> 32) + 1];
     for (std::size_t i = 0; i < n; ++i) start[i + 1] += start[i];
-    std::vector<std::uint32_t> second(total);
+    std::vector<std::uint32_t> second(keys.size());
     {
         std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
-        for (const auto& keys : key_lists)
-            for (std::uint64_t k : keys) second[fill[k >> 32]++] = std::uint32_t(k & 0xffffffffu);
+        for (std::uint64_t k : keys) second[fill[k >> 32]++] = std::uint32_t(k & 0xffffffffu);
     }
     std::vector<CandidatePair> out;
-    out.reserve(total / 3 + 16);
+    out.reserve(keys.size() / 3 + 16);
     for (std::size_t i = 0; i < n; ++i) {
         auto b = second.begin() + start[i], e = second.begin() + start[i + 1];
         std::sort(b, e);
@@ -60,7 +55,6 @@ std::vector<CandidatePair> dedupe_keys(const std::vector<std::vector<std::uint64
     }
     return out;
 }
-
 
 // The finite edges of one triangulation whose gap is below `limit`, as keys (with duplicates: an edge is shared by
 // ~5 cells). Cell by cell (each finite cell's 6 edges): a linear walk over CGAL's cell container, no per-vertex
@@ -95,9 +89,9 @@ void extract_pairs(const cgal::RegularTriangulation& rt, const double* xyz, cons
 
 // The slabs' sorted pair lists (each holding the pairs of its own home grains) interleaved into one sorted list: grain
 // i's pairs all come from the slab i is at home in.
-std::vector<CandidatePair> merge_by_home(const std::vector<std::vector<CandidatePair>>& lists,
+std::vector<CandidatePair> merge_by_home(std::vector<std::vector<CandidatePair>>&& lists,
                                          const std::vector<std::uint16_t>& home) {
-    if (lists.size() == 1) return lists[0];
+    if (lists.size() == 1) return std::move(lists[0]);
     std::size_t total = 0;
     for (const auto& l : lists) total += l.size();
     std::vector<CandidatePair> out;
@@ -162,21 +156,24 @@ std::vector<std::vector<std::uint32_t>> slab_members(const double* xyz, const do
     auto home = [&](double x) {
         return int(std::upper_bound(cut.begin() + 1, cut.end() - 1, x) - (cut.begin() + 1));
     };
+    std::vector<std::uint16_t> local_home;
+    std::vector<std::uint16_t>& home_slab = home_of ? *home_of : local_home;
+    home_slab.resize(n);
+    for (std::size_t i = 0; i < n; ++i) home_slab[i] = std::uint16_t(home(c[i]));
     // The largest home grain within reach of each cut (2 r_max + limit), from either side: a pair (i, j) with i at
     // home in slab s and j across the cut below it is closer than r_i + r_j + limit, so i lies within
     // 2 r_max + limit of the cut and j within r_i + r_j + limit <= near_r + r_j + limit of it.
     std::vector<double> near_below(slabs + 1, 0.0), near_above(slabs + 1, 0.0);  // per cut: largest r just below / above
     const double band = 2.0 * r_max + limit;
     for (std::size_t i = 0; i < n; ++i) {
-        const int s = home(c[i]);
+        const int s = home_slab[i];
         if (s > 0 && c[i] < cut[s] + band) near_above[s] = std::max(near_above[s], radii[i]);
         if (s + 1 < slabs && c[i] >= cut[s + 1] - band) near_below[s + 1] = std::max(near_below[s + 1], radii[i]);
     }
     members.resize(slabs);
     for (auto& m : members) m.reserve(n / std::size_t(slabs) + n / 8);
     for (std::size_t i = 0; i < n; ++i) {
-        const int s = home(c[i]);
-        if (home_of) (*home_of)[i] = std::uint16_t(s);
+        const int s = home_slab[i];
         members[s].push_back(std::uint32_t(i));
         // also a member of every other slab whose near-cut grains it can reach
         for (int t = s - 1; t >= 0 && c[i] - radii[i] - near_below[t + 1] - limit < cut[t + 1]; --t)
@@ -316,26 +313,26 @@ void ContactDetector::rebuild(const double* xyz, const double* radii, std::size_
 #pragma omp parallel for schedule(static, 1) num_threads(pieces) if (pieces > 1)
     for (int s = 0; s < pieces; ++s)
         guarded(s, [&] {
-            std::vector<std::vector<std::uint64_t>> keys(1);
-            extract_pairs(*rts[s], xyz, radii, limit, pieces > 1 ? home.data() : nullptr, std::uint16_t(s), keys[0]);
+            std::vector<std::uint64_t> keys;
+            extract_pairs(*rts[s], xyz, radii, limit, pieces > 1 ? home.data() : nullptr, std::uint16_t(s), keys);
             lists[s] = dedupe_keys(keys, n);
             hidden[s] = hidden_grains(*rts[s], slabs[s], n);
         });
     rethrow();
-    pairs_ = merge_by_home(lists, home);
+    pairs_ = merge_by_home(std::move(lists), home);
     // A grain hidden in any slab: every grain within reach (brute force, O(N) per hidden grain), merged in.
     hidden_.clear();
     for (const auto& h : hidden) hidden_.insert(hidden_.end(), h.begin(), h.end());
     std::sort(hidden_.begin(), hidden_.end());
     hidden_.erase(std::unique(hidden_.begin(), hidden_.end()), hidden_.end());
     if (!hidden_.empty()) {
-        std::vector<std::vector<std::uint64_t>> keys(1);
-        keys[0].reserve(pairs_.size() + 64 * hidden_.size());
-        for (const auto& pr : pairs_) keys[0].push_back(pair_key(pr.i, pr.j));
+        std::vector<std::uint64_t> keys;
+        keys.reserve(pairs_.size() + 64 * hidden_.size());
+        for (const auto& pr : pairs_) keys.push_back(pair_key(pr.i, pr.j));
         for (std::uint32_t h : hidden_)
             for (std::size_t j = 0; j < n; ++j)
                 if (j != h && within_reach(xyz, radii, h, std::uint32_t(j), limit))
-                    keys[0].push_back(pair_key(h, std::uint32_t(j)));
+                    keys.push_back(pair_key(h, std::uint32_t(j)));
         pairs_ = dedupe_keys(keys, n);
     }
     stats_.extract_s += seconds_since(t_extract);

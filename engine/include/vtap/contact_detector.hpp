@@ -97,6 +97,11 @@ double equal_sphere_budget_fraction(double max_overlap_ratio);
 // 1.03x slower with it (its rattling grains wander diffusively: only 1.5x fewer builds, for 33 % more candidates).
 inline constexpr double kWideBudgetBelowSteps = 150.0;
 
+// A slab holding more than this share of all grains (a cut next to a grain much larger than the rest: its halo
+// spans that grain's reach) leaves too little to gain: one triangulation instead. Two 2-thread builds of the
+// tri-modal 1e4 bed (one 21 mm grain in a 28 mm cylinder) ran no faster cut in two than whole.
+inline constexpr double kMaxSlabShare = 0.7;
+
 // A build on several threads triangulates slabs of the grains, one per thread, instead of all of them (CGAL's own
 // parallel insertion gained nothing at these sizes, performance-facts.md). Slab s holds the grains at home in it
 // (centre between two cuts along the longest side of the bounding box, cut at quantiles: equal home counts) and every
@@ -108,10 +113,6 @@ inline constexpr double kWideBudgetBelowSteps = 150.0;
 // worth a thread. Returns `slabs` member lists (ascending indices; one list of all grains for slabs <= 1) and, in
 // home_of if given, each grain's home slab. Each slab keeps the pairs whose lower grain is at home in it: no pair is
 // extracted twice, and the slabs sort their lists in parallel.
-// A slab holding more than this share of all grains (a cut next to a grain much larger than the rest: its halo
-// spans that grain's reach) leaves too little to gain: one triangulation instead. Two 2-thread builds of the
-// tri-modal 1e4 bed (one 21 mm grain in a 28 mm cylinder) ran no faster cut in two than whole.
-inline constexpr double kMaxSlabShare = 0.7;
 std::vector<std::vector<std::uint32_t>> slab_members(const double* xyz, const double* radii, std::size_t n,
                                                      int slabs, double limit,
                                                      std::vector<std::uint16_t>* home_of = nullptr);
