@@ -107,11 +107,7 @@ def test_stepping_and_resetting_are_refused_while_a_pour_or_a_tap_program_runs(l
     during_pour["thread"].join(timeout=60)
     answer = during_pour["step"]
     assert answer.result == INCORRECT_STATE and "pour is running" in answer.error_message
-    # then a pour that settles, for the tap program
-    response = lab.load_scenario(path=str(TINY))
-    assert response.accepted, response.message
-    status, result = lab.pour()
-    assert status == SUCCEEDED and result.success, result.message
+    load_and_pour(lab)  # then a pour that settles, for the tap program
 
     seen = {}
 
