@@ -12,25 +12,30 @@
 # (measurement.wall_exclusion_m: 0), but 2 diameters away from the floor and the free surface, whose layering the
 # correlation (long beds) does not contain.
 #
-# Material: glass-like spheres (2500 kg/m^3, restitution 0.5, friction 0.5) with Young's modulus softened to 5e6 Pa
-# for a usable time step (as scenarios/tiny.yaml). The engine stops a run whose overlap exceeds 10 % of the smaller
-# radius; vtap validate records the largest overlap of the settled bed (1.0-2.4 % in the scaled runs,
-# docs/validation.md).
+# Material: glass beads, the material of the packed-bed experiments the correlation was fitted to: friction 0.092, the
+# value Foerster, Louge, Chang & Allia (1994, Phys. Fluids 6, 1108) measured for glass spheres (0.092 +/- 0.006);
+# density 2500 kg/m^3. Young's modulus softened to 5e6 Pa for a usable time step (as scenarios/tiny.yaml), and so the
+# restitution stays at 0.5 (the scenarios' value) instead of glass's 0.97: at 5e6 Pa a nearly elastic impact at the
+# end of the fall overlaps more than the engine allows (a 16 d bed stopped at 10 % overlap). Restitution moves the
+# poured packing little (D/d = 10: 0.594 at 0.5, 0.601 at 0.9); friction moves it much (0.559 at 0.5, the other
+# scenarios' friction), which vtap validate shows beside the sweep. The engine stops a run whose overlap exceeds 10 %
+# of the smaller radius; vtap validate records the largest overlap of the settled bed (docs/validation.md).
 #
-# What to expect: a minute or two here. Measured by make validate: a whole-section packing fraction of 0.559 (core
-# 0.599), where the correlation puts 0.596 for D/d = 10: frictional grains (0.5) poured gently pack looser than the
-# beds the correlation was fitted to (with friction 0.1: 0.590).
+# What to expect: seconds here. Measured (2026-12-20, seed 21, 8 d deep): a whole-section packing fraction of 0.594
+# where the correlation puts 0.596 for D/d = 10 (D/d = 7: 0.578 vs 0.584; 13: 0.598 vs 0.601). The core of the bed
+# (2 d off the wall) packs at 0.628, denser than the correlation's long-bed limit (0.610), and the wall zone looser
+# than the correlation's: the whole-section agreement is of the mean, not of the radial profile.
 name: wall_effect_mono
 description: >-
   Poured 2 mm spheres in a 20 mm cylinder (D/d = 10), bed 8 d deep, no taps; packing over the whole cross-section.
 seed: 21
 materials:
-  glass_soft:          # glass density and friction; E softened to 5e6 Pa (see the header)
+  glass_soft:          # glass density and friction (Foerster et al. 1994); E softened to 5e6 Pa (see the header)
     density_kgpm3: 2500.0
     youngs_modulus_pa: 5.0e+6
     poisson_ratio: 0.3
     restitution: 0.5
-    friction: 0.5
+    friction: 0.092
 container:
   diameter_m: 0.02
   height_m: 0.08

@@ -4,7 +4,8 @@
 - the registry: the built-in checks, the hourglass plug-in point, unknown names refused;
 - the suite: a failing check makes the exit status 1, a passing one 0, and validation.md / results.json are written;
 - physics on a real tiny bed (scenarios/tiny.yaml: 120 grains, 4-6 taps, ~10 s): the tapped bed never exceeds random
-  close packing and its Hausner ratio is in the 'excellent' class, the same comparisons the full checks make.
+  close packing and its Hausner ratio is in the 'excellent' class, the same comparisons the full checks make;
+- the wall-effect check's D/d = 10 point (720 glass beads poured, ~10 s): within 0.02 of Benyahia-O'Neill.
 """
 import json
 import math
@@ -115,6 +116,24 @@ def test_a_tiny_tapped_bed_never_exceeds_random_close_packing(tiny_run):
     apparent = tiny_run["taps"]["packing_fraction"]
     assert compare("largest apparent packing", max(apparent), at_most(corr.RCP_HIGH, corr.RCP_SOURCE)).passed, apparent
     assert compare("compaction", apparent[-1] - apparent[0], at_least(0.0, "taps densify")).passed, apparent
+
+
+def test_poured_glass_beads_at_d_over_d_10_match_the_wall_correlation(tmp_path):
+    # The quick sweep's D/d = 10 point of the wall-effect check, run as the check runs it. Tolerance 0.02: the
+    # issue's, and about the correlation's own scatter; seeds 21-23 of this bed moved the packing by 0.004. The core
+    # (2 d off the wall) must pack denser than the whole section: the wall zone is the loose part the correlation
+    # describes, and a measurement over the wrong region would not show it.
+    from vtap_validate.checks import wall_effect
+    from vtap_validate.registry import QUICK, Context
+    from vtap_validate.run_cache import RunCache, require_ok
+
+    ctx = Context(mode=QUICK, scenarios_dir=REPO / "scenarios", out_dir=tmp_path, cache=RunCache(tmp_path, threads=2))
+    ratio, scenario = next((r, s) for r, s in wall_effect.sweep(ctx, QUICK) if r == 10)
+    pour = require_ok(ctx.cache.run(scenario))["pour"]
+    c = compare("whole-section packing at D/d = 10", pour["bulk_packing_fraction"],
+                band(float(corr.benyahia_oneill_packing(ratio)), wall_effect.TOLERANCE, "Benyahia & O'Neill 2005"))
+    assert c.passed, c.line()
+    assert pour["core_packing_fraction"] > pour["bulk_packing_fraction"] + 0.01, pour
 
 
 def test_a_tiny_tapped_bed_of_spheres_flows_excellent(tiny_run):

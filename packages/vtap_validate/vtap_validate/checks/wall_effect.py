@@ -8,8 +8,11 @@ and leave out only the 2 diameters at the floor and below the free surface, whos
 (the correlation has no height in it). Excluding the wall region instead would measure the core, which the
 correlation's D/d dependence does not describe.
 
-One extra point, shown but not checked: D/d = 10 with friction 0.1 instead of 0.5 (grains and wall), to show how
-much of a difference from the correlation comes from friction (frictional grains poured gently pack looser).
+The grains are glass beads (friction 0.092, measured for glass spheres by Foerster et al. 1994; see the scenario),
+the material of the experiments behind the correlation. One extra point, shown but not checked: D/d = 10 with
+friction 0.5 (grains and wall), the other scenarios' value, to show how much the poured packing depends on it
+(frictional grains poured gently pack looser). A second column, the core (2 d off the wall), shows the two parts of
+the mean: a core denser than the correlation's long-bed limit, a wall zone looser than its D/d term.
 
 The sweep changes only container.diameter_m and fill.count (same bed depth: 8 d quick, 16 d full); each point is a
 variant of scenarios/wall_effect_mono.yaml named wall_effect_mono_Dd<ratio>.
@@ -31,7 +34,7 @@ RATIOS = {QUICK: (4, 7, 10, 13), FULL: (4, 5, 6, 7, 8, 10, 13, 16, 20, 25)}
 DEPTH_D = {QUICK: 8.0, FULL: 16.0}   # bed depth in grain diameters
 MIN_RATIO = 7                        # the check's domain (the issue: D/d >= 7)
 TOLERANCE = 0.02                     # the issue's tolerance on the packing fraction
-FRICTION_PROBE, FRICTION_PROBE_RATIO = 0.1, 10  # one extra, unchecked point: friction 0.5 -> 0.1 at D/d = 10
+FRICTION_PROBE, FRICTION_PROBE_RATIO = 0.5, 10  # one extra, unchecked point: glass's 0.092 -> 0.5 at D/d = 10
 
 
 def sweep(ctx: Context, mode: str):
@@ -62,7 +65,7 @@ def run(ctx: Context) -> Outcome:
         if ratio >= MIN_RATIO:
             outcome.comparisons.append(compare(f"poured packing (whole cross-section) at D/d = {ratio}", phi,
                                                band(expected, TOLERANCE, "Benyahia & O'Neill 2005")))
-    # how much of the difference is friction: the D/d = 10 point again with nearly frictionless grains and wall
+    # how much the packing owes to friction: the D/d = 10 point again with the other scenarios' friction
     ratio, s = next((r, s) for r, s in sweep(ctx, ctx.mode) if r == FRICTION_PROBE_RATIO)
     probe = variant(s, f"{s.name}_mu{FRICTION_PROBE}", {f"materials.{s.fill.material}.friction": FRICTION_PROBE})
     rec = require_ok(ctx.cache.run(probe))
@@ -72,9 +75,14 @@ def run(ctx: Context) -> Outcome:
                  f"{expected:.4f}", f"{phi - expected:+.4f}", "n/a" if math.isnan(core) else f"{core:.4f}",
                  f"{rec['pour']['apparent_packing_fraction']:.4f}"))
     base_phi = next(p[2] for p in points if p[0] == FRICTION_PROBE_RATIO)
-    outcome.notes.append(f"friction at D/d = {ratio}: 0.5 -> {FRICTION_PROBE} moves the whole-section packing from "
-                         f"{base_phi:.4f} to {phi:.4f} (correlation {expected:.4f}): the poured beds of frictional "
-                         "grains are looser than the beds the correlation was fitted to")
+    friction = s.materials[s.fill.material].friction
+    outcome.notes.append(f"friction at D/d = {ratio}: {friction:g} -> {FRICTION_PROBE:g} moves the whole-section "
+                         f"packing from {base_phi:.4f} to {phi:.4f} (correlation {expected:.4f}): poured beds of "
+                         "frictional grains are looser than the beds of glass beads the correlation was fitted to")
+    long_bed = float(corr.benyahia_oneill_packing(math.inf))
+    outcome.notes.append(f"core vs whole section: the correlation's long-bed limit is {long_bed:.3f}; where the core "
+                         "(2 d off the wall) packs denser than that, the wall zone is looser than the correlation's "
+                         "D/d term, so the agreement is of the mean, not of the radial profile")
     outcome.tables.append(("Poured packing fraction vs D/d (whole cross-section, 2 d off floor and surface)",
                            ("D/d", "grains", "measured (whole section)", "Benyahia-O'Neill", "difference",
                             "core (2 d off the wall)", "apparent (instrument)"),
