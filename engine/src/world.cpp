@@ -282,64 +282,70 @@ void World::build_wall_candidates() {
 // Contiguous ascending grain ranges, one per thread, of about equal work: a grain's candidate pairs plus one for
 // the grain itself (gravity, the kicks). Splitting by grain count instead left the lower half of a settling tri-modal
 // bed with 61 % of the touching pairs. Any split gives the same results (see compute_forces); this one only
-// balances the threads. Recomputed after every pair-list change.
-const std::vector<std::size_t>& World::block_bounds(int blocks) const {
-    if (bounds_blocks_ != blocks) {
-        const std::size_t n = particles_.size();
-        block_bounds_.assign(static_cast<std::size_t>(blocks) + 1, n);
-        block_bounds_[0] = 0;
-        const bool have_pairs = first_start_.size() == n + 1;
-        auto work_before = [&](std::size_t g) {  // of grains [0, g)
-            return (have_pairs ? static_cast<double>(first_start_[g]) : 0.0) + static_cast<double>(g);
-        };
-        const double total = work_before(n);
-        std::size_t g = 0;
-        for (int b = 1; b < blocks; ++b) {
-            const double target = total * b / blocks;
-            while (g < n && work_before(g) < target) ++g;
-            block_bounds_[b] = g;
-        }
-        bounds_blocks_ = blocks;
+// balances the threads. The slots: the pairs reaching into a later block (or all pairs, when more than
+// kMaxCrossingPairFraction of them do), block by block in pair order; and for every grain the slots of its pairs
+// (a, g), ascending a, so that phase 2 reads only those instead of scanning every grain's pairs. Remade after every
+// pair-list change.
+const World::SlotPlan& World::slot_plan(int blocks) {
+    SlotPlan& plan = slot_plan_;
+    if (plan.blocks == blocks) return plan;
+    const std::size_t n = particles_.size();
+    plan.bounds.assign(static_cast<std::size_t>(blocks) + 1, n);
+    plan.bounds[0] = 0;
+    const bool have_pairs = first_start_.size() == n + 1;
+    auto work_before = [&](std::size_t g) {  // of grains [0, g)
+        return (have_pairs ? static_cast<double>(first_start_[g]) : 0.0) + static_cast<double>(g);
+    };
+    const double total = work_before(n);
+    std::size_t g = 0;
+    for (int b = 1; b < blocks; ++b) {
+        const double target = total * b / blocks;
+        while (g < n && work_before(g) < target) ++g;
+        plan.bounds[b] = g;
     }
-    return block_bounds_;
-}
-
-double World::crossing_pair_fraction(int blocks) const {
-    if (crossing_blocks_ != blocks) {
-        const std::vector<std::size_t>& bounds = block_bounds(blocks);
+    plan.slot_pair.clear();
+    plan.slot_start.assign(static_cast<std::size_t>(blocks) + 1, 0);
+    plan.incoming.clear();
+    plan.incoming_start.clear();
+    plan.all_pairs = false;
+    if (blocks > 1) {
         std::size_t crossing = 0;
+        for (int b = 0; b < blocks; ++b)
+            for (std::size_t k = first_start_[plan.bounds[b]]; k < first_start_[plan.bounds[b + 1]]; ++k)
+                crossing += pairs_[k].j >= plan.bounds[b + 1];
+        plan.all_pairs = !pairs_.empty() &&
+                         static_cast<double>(crossing) > kMaxCrossingPairFraction * static_cast<double>(pairs_.size());
+        plan.slot_pair.reserve(plan.all_pairs ? pairs_.size() : crossing);
         for (int b = 0; b < blocks; ++b) {
-            const std::size_t g0 = bounds[b], g1 = bounds[b + 1];
-            for (std::size_t k = first_start_[g0]; k < first_start_[g1]; ++k) crossing += pairs_[k].j >= g1;
+            const std::size_t g1 = plan.bounds[b + 1];
+            for (std::size_t k = first_start_[plan.bounds[b]]; k < first_start_[g1]; ++k)
+                if (plan.all_pairs || pairs_[k].j >= g1) plan.slot_pair.push_back(static_cast<std::uint32_t>(k));
+            plan.slot_start[b + 1] = static_cast<std::uint32_t>(plan.slot_pair.size());
         }
-        crossing_fraction_ = pairs_.empty() ? 0.0 : static_cast<double>(crossing) / static_cast<double>(pairs_.size());
-        crossing_blocks_ = blocks;
+        // slots sorted by j; for equal j in ascending slot order, which is ascending i
+        plan.incoming_start.assign(n + 1, 0);
+        for (const std::uint32_t k : plan.slot_pair) ++plan.incoming_start[pairs_[k].j + 1];
+        for (std::size_t i = 0; i < n; ++i) plan.incoming_start[i + 1] += plan.incoming_start[i];
+        plan.incoming.resize(plan.slot_pair.size());
+        std::vector<std::uint32_t> fill(plan.incoming_start.begin(), plan.incoming_start.end() - 1);
+        for (std::size_t s = 0; s < plan.slot_pair.size(); ++s)
+            plan.incoming[fill[pairs_[plan.slot_pair[s]].j]++] = static_cast<std::uint32_t>(s);
     }
-    return crossing_fraction_;
+    pair_loads_.resize(plan.slot_pair.size());
+    plan.blocks = blocks;
+    return plan;
 }
 
 void World::build_pair_csr() {
     const std::size_t n = particles_.size();
-    crossing_blocks_ = 0;  // the crossing fraction and the block bounds are recounted for the new pairs
-    bounds_blocks_ = 0;
+    slot_plan_.blocks = 0;  // the blocks and slots are planned again for the new pairs
     history_next_.assign(pairs_.size(), Vec3::Zero());
     pair_overlap_m_.assign(pairs_.size(), 0.0);
     pair_normal_force_n_.assign(pairs_.size(), 0.0);
-    pair_loads_.clear();  // sized on first use (several threads only)
     results_valid_ = false;
     first_start_.assign(n + 1, 0);
-    second_start_.assign(n + 1, 0);
-    for (const auto& p : pairs_) {
-        ++first_start_[p.i + 1];
-        ++second_start_[p.j + 1];
-    }
-    for (std::size_t i = 0; i < n; ++i) {
-        first_start_[i + 1] += first_start_[i];
-        second_start_[i + 1] += second_start_[i];
-    }
-    second_pairs_.assign(pairs_.size(), 0);
-    std::vector<std::uint32_t> fill(second_start_.begin(), second_start_.end() - 1);
-    for (std::size_t k = 0; k < pairs_.size(); ++k) second_pairs_[fill[pairs_[k].j]++] = static_cast<std::uint32_t>(k);
+    for (const auto& p : pairs_) ++first_start_[p.i + 1];
+    for (std::size_t i = 0; i < n; ++i) first_start_[i + 1] += first_start_[i];
 }
 
 std::vector<PairContactInfo> World::contacts() const {
@@ -494,55 +500,55 @@ __attribute__((flatten)) bool World::compute_forces(double history_dt_s, bool re
     // The new wall records go to the buffer of the evaluation before last (its content is no longer needed).
     std::vector<WallContactRecord>& records = wall_records_prev_;
     records.clear();
-    if (threads > 1 && pair_loads_.size() != pairs_.size()) pair_loads_.resize(pairs_.size());
+    const SlotPlan& plan = slot_plan(threads);
     PairLoad* loads = pair_loads_.data();
+    const std::uint32_t* slot_pair = plan.slot_pair.data();
+    const std::uint32_t* incoming = plan.incoming.data();
+    const std::uint32_t* incoming_start = plan.incoming_start.data();
     thread_wall_records_.resize(threads);
     std::uint32_t first_bad_pair = kNoPair;
     std::uint32_t first_bad_wall_grain = kNoPair;
-    // Grains numbered at random (not along a curve) make most pairs cross blocks; then every pair goes through a
-    // slot (phase 1 computes all of them in parallel), which is the faster schedule for such beds.
-    const bool all_slots = threads > 1 && crossing_pair_fraction(threads) > kMaxCrossingPairFraction;
-    const std::vector<std::size_t>& bounds = block_bounds(threads);
     int blocks_used = 1;
 #pragma omp parallel num_threads(threads) reduction(min : first_bad_pair, first_bad_wall_grain)
     {
-        // One contiguous block of grains (and so of pairs, sorted by i) per thread.
-        const int blocks = omp_get_num_threads();
+        // One contiguous block of grains (and so of pairs, sorted by i) per thread. Should OpenMP give fewer threads
+        // than planned for, the first one does all the work as one block (the same results, see above).
+        const int blocks = omp_get_num_threads() == threads ? threads : 1;
         const int block = omp_get_thread_num();
         if (block == 0) blocks_used = blocks;
-        // (OpenMP may give fewer threads than asked for: then equal grain counts)
-        const bool balanced = blocks == threads;
-        const std::size_t g0 = balanced ? bounds[block] : n * block / blocks;
-        const std::size_t g1 = balanced ? bounds[block + 1] : n * (block + 1) / blocks;
-        const bool slots_for_all = all_slots && blocks > 1;
+        const bool working = block < blocks;
+        const std::size_t g0 = !working ? n : blocks > 1 ? plan.bounds[block] : 0;
+        const std::size_t g1 = !working ? n : blocks > 1 ? plan.bounds[block + 1] : n;
+        const bool slots_for_all = plan.all_pairs && blocks > 1;
         auto overload = [&](std::size_t k) {
             if (static_cast<std::uint32_t>(k) < first_bad_pair) first_bad_pair = static_cast<std::uint32_t>(k);
         };
-        // Phase 1: the pairs reaching into a later block (or all pairs); their loads wait in slots.
-        if (blocks > 1) {
-            for (std::size_t k = first_start_[g0]; k < first_start_[g1]; ++k)
-                if (slots_for_all || pairs[k].j >= g1) {
-                    const PairState state = pair_load(k, loads[k]);
-                    loads[k].touching = state != kApart;
-                    if (state == kOverloaded) overload(k);
-                }
-        }
+        // Phase 1: the block's slotted pairs (reaching into a later block, or all); their loads wait in slots.
+        if (blocks > 1)
+            for (std::uint32_t s = plan.slot_start[block]; s < plan.slot_start[block + 1]; ++s) {
+                const PairState state = pair_load(slot_pair[s], loads[s]);
+                loads[s].touching = state != kApart;
+                if (state == kOverloaded) overload(slot_pair[s]);
+            }
 #pragma omp barrier
-        // Phase 2: every grain starts with gravity and the loads from earlier blocks (pairs (a, g), ascending a);
-        // then the block's own pairs in order, each added to both grains; a grain is complete once its own pairs
-        // are done, and its wall contacts come last.
+        // Phase 2: every grain starts with gravity and its loads from slots (pairs (a, g), ascending a: from earlier
+        // blocks, or all of them); then the block's own pairs in order, each added to both grains; a grain is
+        // complete once its own pairs are done, and its wall contacts come last.
         for (std::size_t g = g0; g < g1; ++g) {
             Vec3 f = m[g] * gravity_;
             Vec3 t = Vec3::Zero();
-            if (blocks > 1)
-                for (std::uint32_t q = second_start_[g]; q < second_start_[g + 1]; ++q) {
-                    const std::uint32_t k = second_pairs_[q];
-                    if (!slots_for_all && pairs[k].i >= g0) break;
-                    if (loads[k].touching) {
-                        f -= loads[k].force_on_i_n;
-                        t += loads[k].torque_on_j_nm;
+            if (blocks > 1 && incoming_start[g] != incoming_start[g + 1]) {
+                // m g rounded before the first load is subtracted, as on one thread (where the loads arrive through
+                // memory): contracted into a fused multiply-add it would differ in the last bit
+                __asm__ __volatile__("" : "+m"(f));
+                for (std::uint32_t q = incoming_start[g]; q < incoming_start[g + 1]; ++q) {
+                    const PairLoad& load = loads[incoming[q]];
+                    if (load.touching) {
+                        f -= load.force_on_i_n;
+                        t += load.torque_on_j_nm;
                     }
                 }
+            }
             #pragma GCC unroll 3
             for (int c = 0; c < 3; ++c) {
                 force[3 * g + c] = f[c];
@@ -552,6 +558,7 @@ __attribute__((flatten)) bool World::compute_forces(double history_dt_s, bool re
         std::vector<WallContactRecord>& mine = thread_wall_records_[block];
         mine.clear();
         std::vector<WallContact> buffer(max_wall_contacts);
+        std::uint32_t slot = blocks > 1 ? plan.slot_start[block] : 0;  // the block's slots come in pair order
         for (std::size_t i = g0; i < g1; ++i) {
             // Grain i's sum stays in registers while its pairs are added (pairs (i, j) have j > i, so the
             // scatter to j never touches it); same order of additions as through memory.
@@ -561,9 +568,10 @@ __attribute__((flatten)) bool World::compute_forces(double history_dt_s, bool re
             for (std::size_t k = first_start_[i]; k < k_end; ++k) {
                 const std::uint32_t j = pairs[k].j;
                 if (slots_for_all || j >= g1) {  // computed in phase 1
-                    if (loads[k].touching) {
-                        f += loads[k].force_on_i_n;
-                        t += loads[k].torque_on_i_nm;
+                    const PairLoad& load = loads[slot++];
+                    if (load.touching) {
+                        f += load.force_on_i_n;
+                        t += load.torque_on_i_nm;
                     }
                     continue;
                 }

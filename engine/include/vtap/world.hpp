@@ -174,6 +174,17 @@ private:
         Vec3 torque_on_j_nm;
         bool touching = false;  // set for the slots of pairs crossing thread blocks (the others are used at once)
     };
+    // How an evaluation on `blocks` threads splits the work (see compute_forces): each thread's contiguous grain
+    // range, and the pairs whose loads wait in slots (phase 1) with, per grain, the slots it receives (phase 2).
+    struct SlotPlan {
+        int blocks = 0;                            // 0: not made for the current pair list
+        bool all_pairs = false;                    // every pair through a slot (grains numbered at random)
+        std::vector<std::size_t> bounds;           // block b holds grains [bounds[b], bounds[b + 1])
+        std::vector<std::uint32_t> slot_pair;      // pair of each slot; block b's: [slot_start[b], slot_start[b + 1])
+        std::vector<std::uint32_t> slot_start;
+        std::vector<std::uint32_t> incoming;       // slots with j = g, ascending i: [incoming_start[g], ... [g + 1])
+        std::vector<std::uint32_t> incoming_start;
+    };
 
     struct BatchStart {  // what a step batch changes, as it was before the batch (see run_steps)
         std::vector<double> position_m, velocity_mps, angular_velocity_radps, force_n, torque_nm;
@@ -194,8 +205,7 @@ private:
                                              std::size_t* bad_particle, double* bad_value);
     void rebuild_pair_structures();  // after a detector build: merge histories, then build_pair_csr()
     void build_pair_csr();           // per-grain incident-pair lists of pairs_, fresh result slots
-    double crossing_pair_fraction(int blocks) const;  // share of pairs (i, j) with j in a later block of grains
-    const std::vector<std::size_t>& block_bounds(int blocks) const;  // grain ranges of the thread blocks
+    const SlotPlan& slot_plan(int blocks);  // made once per pair list and thread count
     void build_wall_candidates();    // per grain, the walls it can touch before the next rebuild
     void rebuild_pair_table();
     void invalidate_contacts();
@@ -228,15 +238,10 @@ private:
     std::vector<Vec3> history_next_;
     std::vector<double> pair_overlap_m_;       // per pair, of the last recording evaluation: > 0 touching, else 0
     std::vector<double> pair_normal_force_n_;  // per pair, of the last recording evaluation
-    std::vector<PairLoad> pair_loads_;         // per pair; used only when several threads share the evaluation
+    std::vector<PairLoad> pair_loads_;         // per slot of slot_plan_ (several threads only)
+    SlotPlan slot_plan_;
     std::vector<std::vector<WallContactRecord>> thread_wall_records_;  // per thread, reused between evaluations
-    mutable int crossing_blocks_ = 0;          // block count crossing_fraction_ was counted for (0: not counted)
-    mutable double crossing_fraction_ = 0.0;
-    mutable int bounds_blocks_ = 0;            // block count block_bounds_ was computed for (0: not computed)
-    mutable std::vector<std::size_t> block_bounds_;
     std::vector<std::uint32_t> first_start_;    // pairs with i as first index: [first_start_[i], first_start_[i+1])
-    std::vector<std::uint32_t> second_start_;   // pairs with i as second index: second_pairs_[second_start_[i] ...]
-    std::vector<std::uint32_t> second_pairs_;
     // Walls each grain may touch until the next rebuild: wall_candidates_[wall_candidate_start_[i] ...].
     std::vector<std::uint32_t> wall_candidate_start_;
     std::vector<std::uint32_t> wall_candidates_;

@@ -1,6 +1,8 @@
 """World state: checkpoint round trip, thread-count invariance, blow-up handling, input validation."""
 
 import math
+import os
+import pathlib
 import struct
 
 import numpy as np
@@ -73,6 +75,28 @@ def test_thread_count_invariance_bit_identical(shuffled, threads, slab):
     w1.step(200)
     w2.step(200)
     assert_identical(state(w1), state(w2))
+
+
+def test_fewer_threads_than_planned_give_the_same_bits(tmp_path):
+    # OMP_THREAD_LIMIT=1 makes OpenMP give one thread where the world plans two blocks (World::compute_forces: the
+    # first thread then does all the work as one block); a subprocess, since the limit is read at start-up.
+    import subprocess
+    import sys
+
+    script = tmp_path / "limited.py"
+    script.write_text(
+        "import sys, numpy as np\n"
+        f"sys.path.insert(0, {str(pathlib.Path(__file__).parent)!r})\n"
+        "from test_world_state import dense_lattice_world\n"
+        "w = dense_lattice_world(threads=2)\n"
+        "w.step(200)\n"
+        f"np.save({str(tmp_path / 'x.npy')!r}, w.positions)\n")
+    env = dict(os.environ, OMP_THREAD_LIMIT="1")
+    done = subprocess.run([sys.executable, str(script)], env=env, capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr
+    w = dense_lattice_world(threads=1)
+    w.step(200)
+    assert np.array_equal(np.load(tmp_path / "x.npy"), w.positions)
 
 
 def test_checkpoint_continuation_is_bit_identical(tmp_path):
