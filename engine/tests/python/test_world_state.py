@@ -4,6 +4,8 @@ import math
 import os
 import pathlib
 import struct
+import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -80,9 +82,6 @@ def test_thread_count_invariance_bit_identical(shuffled, threads, slab):
 def test_fewer_threads_than_planned_give_the_same_bits(tmp_path):
     # OMP_THREAD_LIMIT=1 makes OpenMP give one thread where the world plans two blocks (World::compute_forces: the
     # first thread then does all the work as one block); a subprocess, since the limit is read at start-up.
-    import subprocess
-    import sys
-
     script = tmp_path / "limited.py"
     script.write_text(
         "import sys, numpy as np\n"

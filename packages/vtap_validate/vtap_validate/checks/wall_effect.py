@@ -53,7 +53,8 @@ def sweep(ctx: Context, mode: str):
 def run(ctx: Context) -> Outcome:
     outcome = Outcome()
     points = []
-    for ratio, s in sweep(ctx, ctx.mode):
+    variants = sweep(ctx, ctx.mode)
+    for ratio, s in variants:
         rec = require_ok(ctx.cache.run(s))
         points.append((ratio, rec["pour"]["particle_count"], rec["pour"]["bulk_packing_fraction"],
                        rec["pour"]["apparent_packing_fraction"], rec["pour"].get("core_packing_fraction", math.nan)))
@@ -66,7 +67,7 @@ def run(ctx: Context) -> Outcome:
             outcome.comparisons.append(compare(f"poured packing (whole cross-section) at D/d = {ratio}", phi,
                                                band(expected, TOLERANCE, "Benyahia & O'Neill 2005")))
     # how much the packing owes to friction: the D/d = 10 point again with the other scenarios' friction
-    ratio, s = next((r, s) for r, s in sweep(ctx, ctx.mode) if r == FRICTION_PROBE_RATIO)
+    ratio, s = next((r, s) for r, s in variants if r == FRICTION_PROBE_RATIO)
     probe = variant(s, f"{s.name}_mu{FRICTION_PROBE}", {f"materials.{s.fill.material}.friction": FRICTION_PROBE})
     rec = require_ok(ctx.cache.run(probe))
     phi, core = rec["pour"]["bulk_packing_fraction"], rec["pour"].get("core_packing_fraction", math.nan)
