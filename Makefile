@@ -12,6 +12,8 @@ PIP       := $(PY) -m pip
 STAMPS    := build/stamps
 PYTHON311 ?= python3.11
 JOBS      ?= 2
+# what `make demo` runs: `make demo SCENARIO=scenarios/tiny.yaml` runs another
+SCENARIO  ?= scenarios/default.yaml
 
 # The venv holds ROS 2 (wheels), the interface package and the engine: point CMake and ament at it.
 export CMAKE_PREFIX_PATH  := $(VENV)
@@ -30,7 +32,7 @@ PACKAGE_SOURCES   := $(shell find packages -type f -not -name '*.pyc' -not -path
 .PHONY: help setup demo test test-all validate validate-full env bench bench-peers bench-scale bench-ros clean distclean
 
 help:
-	@echo "make demo    run the default experiment (sets everything up first)"
+	@echo "make demo    run the default experiment (sets everything up first; SCENARIO=<yaml> runs another)"
 	@echo "make test    run every test suite: C++ (ctest) and Python (pytest)"
 	@echo "make setup   only install/build: apt packages, .venv with ROS 2, interfaces, engine, vtap packages"
 	@echo "make env     a shell with the venv active (python -c 'import rclpy, vtap_interfaces.msg' works)"
@@ -88,15 +90,19 @@ $(STAMPS)/packages: $(STAMPS)/interfaces $(STAMPS)/simulation_interfaces $(STAMP
 
 # The default experiment through the public ROS interfaces: load, pour, bulk reading, taps with readings, report.
 demo: setup
-	$(VENV)/bin/vtap run scenarios/default.yaml
+	$(VENV)/bin/vtap run $(SCENARIO)
+
+# pytest runs JOBS workers (pytest-xdist), a test file per worker at a time: a file's tests share its module
+# fixtures (a node set, a recording), and each worker has a ROS domain of its own (tests/conftest.py).
+PYTEST_WORKERS := -n $(JOBS) --dist loadfile
 
 test: setup
 	ctest --test-dir build/engine --output-on-failure -j $(JOBS)
-	$(PY) -m pytest
+	$(PY) -m pytest $(PYTEST_WORKERS)
 
 test-all: setup
 	ctest --test-dir build/engine --output-on-failure -j $(JOBS)
-	$(PY) -m pytest -m "slow or not slow"
+	$(PY) -m pytest $(PYTEST_WORKERS) -m "slow or not slow"
 
 # The validation suite against published results (vtap_validate): docs/validation.md and its plots, regenerated.
 validate: setup

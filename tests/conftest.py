@@ -37,6 +37,10 @@ def _isolate_ros() -> None:
         candidates = random.SystemRandom().sample(range(1, 101), 5)
         chosen = next((d for d in candidates if _domain_is_quiet(d)), candidates[-1])
         os.environ["VTAP_TEST_ROS_DOMAIN_ID"] = str(chosen)
+    worker = os.environ.get("PYTEST_XDIST_WORKER", "")  # "gw<k>" under pytest -n: the workers run tests at once
+    if worker.startswith("gw"):  # each its own domain (the workers inherit the controller's)
+        base = int(os.environ["VTAP_TEST_ROS_DOMAIN_ID"])
+        os.environ["VTAP_TEST_ROS_DOMAIN_ID"] = str((base - 1 + int(worker[2:])) % 100 + 1)
     os.environ["ROS_DOMAIN_ID"] = os.environ["VTAP_TEST_ROS_DOMAIN_ID"]
 
 

@@ -3,6 +3,8 @@ import pathlib
 import subprocess
 import sys
 
+import pytest
+
 REPO = pathlib.Path(__file__).resolve().parent.parent
 VTAP = pathlib.Path(sys.prefix) / "bin" / "vtap"
 
@@ -35,13 +37,25 @@ def test_doctor_passes_and_reports_versions():
     assert "CGAL" in out.stdout
 
 
-def test_make_demo_runs_the_default_tap_test():
-    # The README's first command: the default experiment end to end (pour, bulk reading, taps, report), about
-    # two to three minutes here. It must succeed and print the tester's report.
-    out = subprocess.run(["make", "--no-print-directory", "demo"], cwd=REPO, capture_output=True, text=True,
+def _make_demo(*args: str) -> subprocess.CompletedProcess:
+    out = subprocess.run(["make", "--no-print-directory", "demo", *args], cwd=REPO, capture_output=True, text=True,
                          timeout=1200)
     assert out.returncode == 0, out.stdout[-3000:] + out.stderr[-3000:]
     assert "Hausner ratio" in out.stdout and "tapped density" in out.stdout
+    return out
+
+
+def test_make_demo_runs_a_tap_test_end_to_end():
+    # The README's first command, on the fastest scenario (seconds): setup checked, pour, bulk reading, taps,
+    # recording and the tester's report. The default scenario's own run takes minutes: the slow test below.
+    out = _make_demo("SCENARIO=scenarios/tiny.yaml")
+    assert "tiny" in out.stdout + out.stderr
+
+
+@pytest.mark.slow
+def test_make_demo_runs_the_default_tap_test():
+    # The README's first command as a newcomer types it: scenarios/default.yaml, three to five minutes here.
+    _make_demo()
 
 
 def test_bridge_on_a_port_in_use_says_so_and_exits_1():
