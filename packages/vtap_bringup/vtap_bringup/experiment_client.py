@@ -14,12 +14,13 @@ import time
 from typing import Callable, Optional
 
 import rclpy
-from rclpy.action import ActionClient
 from rclpy.executors import MultiThreadedExecutor
 from rclpy.node import Node
 from std_srvs.srv import Trigger
 from vtap_interfaces.action import Pour, RunTaps
 from vtap_interfaces.srv import Checkpoint, LoadScenario, StartRecording
+
+from vtap_bringup.action_client import TrackedActionClient
 
 NAMESPACE = "/vtap"
 DISCOVERY_SETTLE_S = 1.0
@@ -43,8 +44,8 @@ class ExperimentClient:
         self._load = self.node.create_client(LoadScenario, f"{ns}/load_scenario")
         self._reset = self.node.create_client(Trigger, f"{ns}/reset")
         self._load_checkpoint = self.node.create_client(Checkpoint, f"{ns}/load_checkpoint")
-        self._pour = ActionClient(self.node, Pour, f"{ns}/pour")
-        self._taps = ActionClient(self.node, RunTaps, f"{ns}/run_taps")
+        self._pour = TrackedActionClient(self.node, Pour, f"{ns}/pour")
+        self._taps = TrackedActionClient(self.node, RunTaps, f"{ns}/run_taps")
         self._rec_start = self.node.create_client(StartRecording, f"{ns}/recorder/start")
         self._rec_stop = self.node.create_client(Trigger, f"{ns}/recorder/stop")
 
@@ -124,7 +125,7 @@ class ExperimentClient:
         `cancel` (from any thread) requests one at once."""
         return self._run_action(self._taps, goal, on_feedback, "run_taps", timeout_s, cancel_after_taps, cancel)
 
-    def _run_action(self, client: ActionClient, goal, on_feedback, what: str, timeout_s: Optional[float],
+    def _run_action(self, client: TrackedActionClient, goal, on_feedback, what: str, timeout_s: Optional[float],
                     cancel_after_taps: Optional[int] = None, cancel: Optional[threading.Event] = None):
         handle_box = []
 

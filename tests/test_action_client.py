@@ -1,0 +1,99 @@
+"""vtap's action client against rclpy's goal-response race (ros2/rclpy#1123): a response that arrives while the
+goal request is being sent is kept, not dropped with "Ignoring unexpected goal response".
+
+The race is made certain instead of rare: the client's handle waits SEND_DELAY_S after sending the request and before
+send_goal_async records it, and the server (same process, its own executor thread) answers within that time.
+"""
+import threading
+import time
+
+import pytest
+import rclpy
+from rclpy.action import ActionClient, ActionServer, GoalResponse
+from rclpy.executors import MultiThreadedExecutor
+from vtap_interfaces.action import Pour
+
+from vtap_bringup.action_client import TrackedActionClient
+
+SEND_DELAY_S = 2.0    # the window in which the server's answer arrives (in-process DDS: milliseconds)
+DISCOVERY_S = 1.0     # after wait_for_server, so that the server also sees the client's response reader
+
+
+class _SlowSend:
+    """The client's rcl handle, but send_goal_request returns SEND_DELAY_S after sending."""
+
+    def __init__(self, handle) -> None:
+        self._handle = handle
+        self.sent_at = None
+
+    def send_goal_request(self, request):
+        sequence_number = self._handle.send_goal_request(request)
+        self.sent_at = time.monotonic()
+        time.sleep(SEND_DELAY_S)
+        return sequence_number
+
+    def __getattr__(self, name):
+        return getattr(self._handle, name)
+
+
+@pytest.fixture
+def server():
+    context = rclpy.Context()
+    rclpy.init(context=context)
+    node = rclpy.create_node("race_test_server", context=context)
+    answered = []
+
+    def on_goal(_goal) -> GoalResponse:
+        answered.append(time.monotonic())
+        return GoalResponse.ACCEPT
+
+    def execute(handle):
+        handle.succeed()
+        return Pour.Result(success=True)
+
+    ActionServer(node, Pour, "race_test/pour", execute_callback=execute, goal_callback=on_goal)
+    executor = MultiThreadedExecutor(num_threads=2, context=context)
+    executor.add_node(node)
+    thread = threading.Thread(target=executor.spin, daemon=True)
+    thread.start()
+    yield context, executor, answered
+    executor.shutdown(timeout_sec=2.0)
+    node.destroy_node()
+    rclpy.shutdown(context=context)
+
+
+def _send_during_the_race(server, client_class):
+    """(goal future done within 5 s after the send returned, the server answered while the send was held)."""
+    context, executor, answered = server
+    node = rclpy.create_node(f"race_test_client_{client_class.__name__}", context=context)
+    executor.add_node(node)
+    try:
+        client = client_class(node, Pour, "race_test/pour")
+        assert client.wait_for_server(timeout_sec=30.0), "the test's action server was not found"
+        time.sleep(DISCOVERY_S)
+        slow = client._client_handle = _SlowSend(client._client_handle)
+        answered.clear()
+        future = client.send_goal_async(Pour.Goal())
+        returned_at = time.monotonic()
+        deadline = returned_at + 5.0
+        while not future.done() and time.monotonic() < deadline:
+            time.sleep(0.02)
+        in_window = bool(answered) and slow.sent_at <= answered[0] < returned_at
+        return future.done(), in_window
+    finally:
+        executor.remove_node(node)
+        node.destroy_node()
+
+
+def test_a_goal_answered_while_it_is_being_sent_gets_its_handle(server):
+    done, in_window = _send_during_the_race(server, TrackedActionClient)
+    assert in_window, "the server did not answer while the request was held: the race was not exercised"
+    assert done, "the goal's future never completed: the response was dropped"
+
+
+def test_rclpy_s_own_client_still_drops_that_answer(server):
+    # Why TrackedActionClient exists. If this fails, the installed rclpy has the upstream fix (ros2/rclpy#1308):
+    # TrackedActionClient can go and ActionClient be used again.
+    done, in_window = _send_during_the_race(server, ActionClient)
+    assert in_window, "the server did not answer while the request was held: the race was not exercised"
+    assert not done, "rclpy's ActionClient kept the early answer: the installed rclpy is fixed"
