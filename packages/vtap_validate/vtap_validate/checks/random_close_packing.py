@@ -7,6 +7,11 @@ the packing RCP refers to) of the tapped monodisperse runs: both USP methods' re
 cannot be denser without crystallising); the bed compacts (last reading above the poured one); and, for programs of
 at least 10 taps, the asymptote of the stretched exponential fitted to that curve lies in 0.63-0.65. Short (quick)
 programs pin the asymptote down poorly: the fit may miss the band, which is then reported, not hidden.
+
+One extra curve, shown but not checked: the scaled 3 mm drop with glass beads' friction (the wall-effect scenario's
+0.092, grains and wall) instead of 0.5, to show which side of the band friction puts a tapped bed of equal spheres on:
+with friction 0.5 the bed plateaus just below it; with 0.092 it packs above 0.65, which equal spheres reach only by
+ordering (vibrated equal spheres crystallise in confinement: Carvente & Ruiz-Suarez 2005).
 """
 from __future__ import annotations
 
@@ -15,12 +20,15 @@ import math
 from vtap_report.compaction_laws import fit_law
 from vtap_validate import correlations as corr
 from vtap_validate.checks import plotting
-from vtap_validate.checks.tap_runs import curve, curve_runs, rested_curve, run_named
+from vtap_validate.checks.tap_runs import curve, curve_runs, curve_variant, rested_curve, run_named
 from vtap_validate.comparison import at_least, at_most, compare, in_range
 from vtap_validate.registry import FULL, QUICK, Check, Context, Outcome
+from vtap_validate.run_cache import require_ok, variant
 
 MIN_TAPS_FOR_ASYMPTOTE = 10  # a 4-parameter law on fewer readings fits anything: no asymptote is claimed from it
 MONO_TABLE_CASES = (("table3_1_case3", "Table 3-1 case 3 (4 mm)"), ("table3_1_case4", "Table 3-1 case 4 (4 mm)"))
+FRICTION_PROBE_BASE = "usp616_method2_scaled"  # the probe's bed and drop (scaled in both modes: minutes)
+GLASS_SCENARIO = "wall_effect_mono"            # whose grains are glass beads: the probe takes their friction
 
 
 def run(ctx: Context) -> Outcome:
@@ -45,6 +53,17 @@ def run(ctx: Context) -> Outcome:
         rows.append((label, f"{int(n[-1])}", f"{phi[0]:.4f}", f"{phi[-1]:.4f}", f"{phi.max():.4f}",
                      f"{asymptote:.4f} ± {err:.2g}" if fit.ok else "no fit"))
         ax.plot(n, phi, "o-", ms=3, lw=1, label=label)
+    probe_label, (n, phi), base_phi, mu, mu_glass = friction_probe(ctx)
+    fit = fit_law("stretched_exp", n, phi)
+    rows.append((f"{probe_label} (not checked)", f"{int(n[-1])}", f"{phi[0]:.4f}", f"{phi[-1]:.4f}", f"{phi.max():.4f}",
+                 f"{fit.values['rho_inf']:.4f} ± {fit.errors['rho_inf']:.2g}" if fit.ok else "no fit"))
+    ax.plot(n, phi, "s--", ms=3, lw=1, mfc="none", color="0.3", label=f"{probe_label} (not checked)")
+    where = ("above 0.65, which equal spheres reach only by ordering (vibrated spheres crystallise in confinement: "
+             "Carvente & Ruiz-Suarez 2005, Phys. Rev. Lett. 95, 018001)" if phi.max() > corr.RCP_HIGH
+             else "not above 0.65")
+    outcome.notes.append(f"friction of the 3 mm drop's bed: {mu:g} -> {mu_glass:g} (glass beads, grains and wall) "
+                         f"moves the last bulk reading from {base_phi[-1]:.4f} to {phi[-1]:.4f}, the largest to "
+                         f"{phi.max():.4f}: {where}")
     outcome.tables.append(("Bulk packing fraction of tapped equal spheres",
                            ("run", "taps", "poured", "last", "largest", "asymptote (stretched exp.)"), rows))
     outcome.notes.append(corr.RCP_SOURCE)
@@ -54,6 +73,22 @@ def run(ctx: Context) -> Outcome:
     ax.legend(fontsize=7, loc="lower right")
     outcome.plots.append(plotting.save(fig, ctx.out_dir / "random_close_packing.png"))
     return outcome
+
+
+def friction_probe(ctx: Context):
+    """(label, rested bulk curve (n, phi), phi of the same bed with its own friction, that friction, glass beads'
+    friction): the scaled 3 mm drop's rested curve with glass beads' friction on grains and wall (one material)."""
+    base = curve_variant(ctx.scenario(FRICTION_PROBE_BASE))
+    glass = ctx.scenario(GLASS_SCENARIO)
+    mu_glass = glass.materials[glass.fill.material].friction
+    if base.container.material != base.fill.material:
+        raise ValueError(f"{FRICTION_PROBE_BASE}: the probe expects grains and wall of one material")
+    probe = variant(base, f"{base.name}_mu{mu_glass:g}", {f"materials.{base.fill.material}.friction": mu_glass})
+    record = require_ok(ctx.cache.run(probe))
+    _, base_phi = rested_curve(require_ok(ctx.cache.run(base)), "bulk_packing_fraction")  # quick mode: a cache hit
+    label = f"3 mm drop, scaled, friction {mu_glass:g} (glass beads)"
+    return (label, rested_curve(record, "bulk_packing_fraction"), base_phi, base.materials[base.fill.material].friction,
+            mu_glass)
 
 
 CHECK = Check("random_close_packing", "Tapped equal spheres approach RCP (0.63-0.65), never above", (QUICK, FULL), run,
