@@ -10,8 +10,9 @@ programs pin the asymptote down poorly: the fit may miss the band, which is then
 
 One extra curve, shown but not checked: the scaled 3 mm drop with glass beads' friction (the wall-effect scenario's
 0.092, grains and wall) instead of 0.5, to show which side of the band friction puts a tapped bed of equal spheres on:
-with friction 0.5 the bed plateaus just below it; with 0.092 it packs above 0.65, which equal spheres reach only by
-ordering (vibrated equal spheres crystallise in confinement: Carvente & Ruiz-Suarez 2005).
+with friction 0.5 the bed plateaus just below it; with 0.092 it packs above 0.65, denser than a random packing of
+equal spheres: in a tube 8 diameters wide the grains layer in shells around the axis (the wall's layering), and low
+friction lets the layers pack closer.
 """
 from __future__ import annotations
 
@@ -58,8 +59,8 @@ def run(ctx: Context) -> Outcome:
     rows.append((f"{probe_label} (not checked)", f"{int(n[-1])}", f"{phi[0]:.4f}", f"{phi[-1]:.4f}", f"{phi.max():.4f}",
                  f"{fit.values['rho_inf']:.4f} ± {fit.errors['rho_inf']:.2g}" if fit.ok else "no fit"))
     ax.plot(n, phi, "s--", ms=3, lw=1, mfc="none", color="0.3", label=f"{probe_label} (not checked)")
-    where = ("above 0.65, which equal spheres reach only by ordering (vibrated spheres crystallise in confinement: "
-             "Carvente & Ruiz-Suarez 2005, Phys. Rev. Lett. 95, 018001)" if phi.max() > corr.RCP_HIGH
+    where = ("above 0.65, denser than a random packing of equal spheres: a bed this narrow is layered in shells "
+             "around the axis, and with little friction the layers pack closer" if phi.max() > corr.RCP_HIGH
              else "not above 0.65")
     outcome.notes.append(f"friction of the 3 mm drop's bed: {mu:g} -> {mu_glass:g} (glass beads, grains and wall) "
                          f"moves the last bulk reading from {base_phi[-1]:.4f} to {phi[-1]:.4f}, the largest to "
