@@ -204,3 +204,26 @@ def test_the_rested_curve_is_the_poured_bed_and_the_programs_readings(tiny_run):
     broken["report"]["reading_taps"] = [999]
     with pytest.raises(ValueError, match="lacks the readings"):
         rested_curve(broken)
+
+
+def test_a_cached_run_lacking_a_required_figure_is_run_again(tmp_path):
+    # Records written before a figure existed (end_structure, session 12) are reused where that figure is not
+    # needed and run again where it is, instead of failing on a missing key.
+    import json
+
+    from vtap_validate.run_cache import RunCache, variant
+
+    scenario = variant(vtap_scenario.load_file(REPO / "scenarios" / "tiny.yaml"), "tiny_pour",
+                       {"tap.schedule": [], "tap.extension_taps": 0})
+    cache = RunCache(tmp_path, threads=1)
+    first = cache.run(scenario)
+    assert set(first["end_structure"]) == {"grains", "crystal_like_fraction", "mean_q6"}
+    path = cache.path_for(scenario)
+    old = dict(first)
+    del old["end_structure"]
+    path.write_text(json.dumps(old), encoding="utf-8")
+    cache = RunCache(tmp_path, threads=1)  # a later `vtap validate`
+    assert "end_structure" not in cache.run(scenario)  # not required: the old record is reused
+    again = RunCache(tmp_path, threads=1).run(scenario, require=("end_structure",))
+    assert again["end_structure"] == first["end_structure"]  # run again, the same bits
+    assert "end_structure" in json.loads(path.read_text(encoding="utf-8"))

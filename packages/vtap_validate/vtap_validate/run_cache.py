@@ -12,7 +12,7 @@ import json
 import pathlib
 import sys
 import time
-from typing import Any, Dict, Mapping, Optional, TextIO
+from typing import Any, Dict, Mapping, Optional, Sequence, TextIO
 
 from vtap_scenario import Scenario
 
@@ -75,7 +75,8 @@ def require_ok(record: Dict[str, Any]) -> Dict[str, Any]:
 
 class RunCache:
     """run(scenario) -> the run's record (a dict: vtap_bringup.headless_run.HeadlessResult.to_dict() plus the
-    engine version, wall time and the largest overlap of the settled bed). A run the engine stops (BlowUpError, a
+    engine version, wall time, the largest overlap of the settled bed and the interior's bond order at the end,
+    end_structure: vtap_validate.structure.interior_order). A run the engine stops (BlowUpError, a
     RuntimeError) gives a record with "error" (cached too: the same scenario fails the same way)."""
 
     def __init__(self, directory: pathlib.Path, stream: Optional[TextIO] = None, threads: int = 1,
@@ -89,18 +90,20 @@ class RunCache:
     def path_for(self, scenario: Scenario) -> pathlib.Path:
         return self.directory / f"{scenario.name}-{run_key(scenario)}.json"
 
-    def cached(self, scenario: Scenario) -> Optional[Dict[str, Any]]:
+    def cached(self, scenario: Scenario, require: Sequence[str] = ()) -> Optional[Dict[str, Any]]:
+        """The stored record, unless there is none or it lacks a key of `require` (a record older than the figure)."""
         path = self.path_for(scenario)
-        if path.name in self._memory:
-            return self._memory[path.name]
-        if self.reuse and path.is_file():
+        record = self._memory.get(path.name)
+        if record is None and self.reuse and path.is_file():
             record = json.loads(path.read_text(encoding="utf-8"))
             self._memory[path.name] = record
-            return record
-        return None
+        if record is None or not run_error(record) and any(key not in record for key in require):
+            return None
+        return record
 
-    def run(self, scenario: Scenario) -> Dict[str, Any]:
-        record = self.cached(scenario)
+    def run(self, scenario: Scenario, require: Sequence[str] = ()) -> Dict[str, Any]:
+        """The record of the scenario's run, from the cache when it holds one with every key of `require`."""
+        record = self.cached(scenario, require)
         if record is not None:
             print(f"vtap validate: {scenario.name}: reusing {self.path_for(scenario)}", file=self.stream, flush=True)
             return record
@@ -125,6 +128,8 @@ class RunCache:
         from vtap_bringup.progress import TapProgress
         from vtap_sim.experiment import Experiment
 
+        from vtap_validate.structure import interior_order
+
         started = time.monotonic()
         exp = Experiment(scenario, threads=self.threads)
         print(f"vtap validate: {scenario.name}: pouring ...", file=self.stream, flush=True)
@@ -145,6 +150,7 @@ class RunCache:
         record["pour"]["core_packing_fraction"] = core_poured
         record["max_overlap_ratio_poured"] = overlap_poured
         record["max_overlap_ratio_end"] = float(exp.diagnostics().get("max_overlap_ratio", float("nan")))
+        record["end_structure"] = interior_order(exp)
         record["scenario_yaml"] = scenario.to_yaml()
         print(f"vtap validate: {scenario.name}: done in {record['wall_time_s']:.0f} s ({result.program_message})",
               file=self.stream, flush=True)

@@ -10,9 +10,9 @@ programs pin the asymptote down poorly: the fit may miss the band, which is then
 
 One extra curve, shown but not checked: the scaled 3 mm drop with glass beads' friction (the wall-effect scenario's
 0.092, grains and wall) instead of 0.5, to show which side of the band friction puts a tapped bed of equal spheres on:
-with friction 0.5 the bed plateaus just below it; with 0.092 it packs above 0.65, denser than a random packing of
-equal spheres: in a tube 8 diameters wide the grains layer in shells around the axis (the wall's layering), and low
-friction lets the layers pack closer.
+with friction 0.5 the bed plateaus just below it; with 0.092 it packs above 0.65. Whether such a bed crystallised
+is read from the bond order of its interior after the last tap (vtap_validate.structure: q6 and ten Wolde's
+crystal-like grains), for both frictions.
 """
 from __future__ import annotations
 
@@ -20,6 +20,7 @@ import math
 
 from vtap_report.compaction_laws import fit_law
 from vtap_validate import correlations as corr
+from vtap_validate import structure
 from vtap_validate.checks import plotting
 from vtap_validate.checks.tap_runs import curve, curve_runs, curve_variant, rested_curve, run_named
 from vtap_validate.comparison import at_least, at_most, compare, in_range
@@ -30,6 +31,13 @@ MIN_TAPS_FOR_ASYMPTOTE = 10  # a 4-parameter law on fewer readings fits anything
 MONO_TABLE_CASES = (("table3_1_case3", "Table 3-1 case 3 (4 mm)"), ("table3_1_case4", "Table 3-1 case 4 (4 mm)"))
 FRICTION_PROBE_BASE = "usp616_method2_scaled"  # the probe's bed and drop (scaled in both modes: minutes)
 GLASS_SCENARIO = "wall_effect_mono"            # whose grains are glass beads: the probe takes their friction
+# of the interior's grains: above it a dense bed is called crystallised (the friction-0.5 bed: ~1 %)
+CRYSTAL_LIKE_FRACTION = 0.2
+
+
+def _order_text(order: dict) -> str:
+    return (f"{order['crystal_like_fraction']:.1%} of {order['grains']} grains crystal-like, mean q6 "
+            f"{order['mean_q6']:.3f}")
 
 
 def run(ctx: Context) -> Outcome:
@@ -54,17 +62,25 @@ def run(ctx: Context) -> Outcome:
         rows.append((label, f"{int(n[-1])}", f"{phi[0]:.4f}", f"{phi[-1]:.4f}", f"{phi.max():.4f}",
                      f"{asymptote:.4f} ± {err:.2g}" if fit.ok else "no fit"))
         ax.plot(n, phi, "o-", ms=3, lw=1, label=label)
-    probe_label, (n, phi), base_phi, mu, mu_glass = friction_probe(ctx)
+    probe_label, (n, phi), order, base_phi, base_order, mu, mu_glass = friction_probe(ctx)
     fit = fit_law("stretched_exp", n, phi)
     rows.append((f"{probe_label} (not checked)", f"{int(n[-1])}", f"{phi[0]:.4f}", f"{phi[-1]:.4f}", f"{phi.max():.4f}",
                  f"{fit.values['rho_inf']:.4f} ± {fit.errors['rho_inf']:.2g}" if fit.ok else "no fit"))
     ax.plot(n, phi, "s--", ms=3, lw=1, mfc="none", color="0.3", label=f"{probe_label} (not checked)")
-    where = ("above 0.65, denser than a random packing of equal spheres: a bed this narrow is layered in shells "
-             "around the axis, and with little friction the layers pack closer" if phi.max() > corr.RCP_HIGH
-             else "not above 0.65")
+    crystals = order["crystal_like_fraction"] >= CRYSTAL_LIKE_FRACTION
+    where = ("not above 0.65" if phi.max() <= corr.RCP_HIGH else
+             "above 0.65, and crystallised" if crystals else
+             "above 0.65, denser than a random packing of equal spheres, yet not crystallised: a bed this narrow is "
+             "layered in shells around the axis (the wall's layering), and with little friction the layers pack "
+             "closer")
     outcome.notes.append(f"friction of the 3 mm drop's bed: {mu:g} -> {mu_glass:g} (glass beads, grains and wall) "
                          f"moves the last bulk reading from {base_phi[-1]:.4f} to {phi[-1]:.4f}, the largest to "
                          f"{phi.max():.4f}: {where}")
+    outcome.notes.append(
+        f"bond order of the interior after the last tap ({structure.__name__}: q6 neighbours within "
+        f"{structure.NEIGHBOUR_CUTOFF_D:g} d, crystal-like with >= {structure.MIN_SOLID_BONDS} aligned bonds, ten "
+        f"Wolde et al. 1996; FCC: q6 0.575, all crystal-like): friction {mu:g}: {_order_text(base_order)}; friction "
+        f"{mu_glass:g}: {_order_text(order)}")
     outcome.tables.append(("Bulk packing fraction of tapped equal spheres",
                            ("run", "taps", "poured", "last", "largest", "asymptote (stretched exp.)"), rows))
     outcome.notes.append(corr.RCP_SOURCE)
@@ -77,19 +93,19 @@ def run(ctx: Context) -> Outcome:
 
 
 def friction_probe(ctx: Context):
-    """(label, rested bulk curve (n, phi), phi of the same bed with its own friction, that friction, glass beads'
-    friction): the scaled 3 mm drop's rested curve with glass beads' friction on grains and wall (one material)."""
+    """(label, rested bulk curve (n, phi) and end structure of the scaled 3 mm drop with glass beads' friction on
+    grains and wall (one material), the same of that bed with its own friction, that friction, glass beads')."""
     base = curve_variant(ctx.scenario(FRICTION_PROBE_BASE))
     glass = ctx.scenario(GLASS_SCENARIO)
     mu_glass = glass.materials[glass.fill.material].friction
     if base.container.material != base.fill.material:
         raise ValueError(f"{FRICTION_PROBE_BASE}: the probe expects grains and wall of one material")
     probe = variant(base, f"{base.name}_mu{mu_glass:g}", {f"materials.{base.fill.material}.friction": mu_glass})
-    record = require_ok(ctx.cache.run(probe))
-    _, base_phi = rested_curve(require_ok(ctx.cache.run(base)), "bulk_packing_fraction")  # quick mode: a cache hit
+    runs = [require_ok(ctx.cache.run(s, require=("end_structure",))) for s in (probe, base)]  # quick: base cached
+    (n, phi), (_, base_phi) = (rested_curve(r, "bulk_packing_fraction") for r in runs)
     label = f"3 mm drop, scaled, friction {mu_glass:g} (glass beads)"
-    return (label, rested_curve(record, "bulk_packing_fraction"), base_phi, base.materials[base.fill.material].friction,
-            mu_glass)
+    return (label, (n, phi), runs[0]["end_structure"], base_phi, runs[1]["end_structure"],
+            base.materials[base.fill.material].friction, mu_glass)
 
 
 CHECK = Check("random_close_packing", "Tapped equal spheres approach RCP (0.63-0.65), never above", (QUICK, FULL), run,
