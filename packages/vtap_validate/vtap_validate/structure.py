@@ -15,6 +15,7 @@ import numpy as np
 NEIGHBOUR_CUTOFF_D = 1.2
 SOLID_BOND_DOT = 0.7
 MIN_SOLID_BONDS = 7
+NO_INTERIOR = {"grains": 0, "crystal_like_fraction": float("nan"), "mean_q6": float("nan")}
 
 
 @dataclass
@@ -63,7 +64,7 @@ def interior_order(exp) -> dict:
 
     w, m = exp.world, exp.scenario.measurement
     if not w.n_particles:
-        return {"grains": 0, "crystal_like_fraction": float("nan"), "mean_q6": float("nan")}
+        return dict(NO_INTERIOR)
     x = np.asarray(w.positions, dtype=np.float64).reshape(-1, 3)
     order = bond_order(x, NEIGHBOUR_CUTOFF_D * exp.scenario.psd.mean_diameter_m)
     base = exp.container_z_m
@@ -71,6 +72,6 @@ def interior_order(exp) -> dict:
     inside = ((np.hypot(x[:, 0], x[:, 1]) < exp.radius_m - m.wall_exclusion_m) & (x[:, 2] > base + m.bottom_exclusion_m)
               & (x[:, 2] < level - m.surface_exclusion_m))
     if not inside.any():
-        return {"grains": 0, "crystal_like_fraction": float("nan"), "mean_q6": float("nan")}
+        return dict(NO_INTERIOR)
     return {"grains": int(inside.sum()), "crystal_like_fraction": float(order.crystal_like[inside].mean()),
             "mean_q6": float(order.q6[inside].mean())}

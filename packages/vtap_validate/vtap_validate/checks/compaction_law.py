@@ -1,16 +1,15 @@
 """The tap curve follows a compaction law, and the asymptotic density rises with the tap intensity.
 
 Both laws of vtap_report.compaction_laws (inverse-logarithmic, Knight et al. 1995; stretched exponential, Philippe &
-Bideau 2002) are fitted to the apparent packing fraction (what the graduated cylinder shows) of each method's rested
-tap curve (vtap_validate.checks.tap_runs.curve_variant: the same bed and drop, read after a rest at 13-16 tap counts
-spaced in log n; the readings at the end of each tap's cycle catch the scaled beds still moving and are only
-plotted); the better law must reach R^2 >= 0.95 (the issue's threshold). The asymptote (rho_inf of the stretched
-exponential, the law whose asymptote is a parameter of the fit) of the 14 mm drop must lie above that of the 3 mm
-drop on the same bed recipe (the page says whether the two pours were the same bed: the scaled scenarios have
-different seeds), and so must the packing read after the same number of taps (the longest count both programs
-reached: the fit's asymptote of a short curve is loosely constrained, the reading is not). Caveat: over very many
-taps the reversible steady state of vibrated beds is denser at *lower* intensity (Nowak et al. 1998); within a
-pharmacopoeia-length program the stronger drop compacts further, which is what is checked.
+Bideau 2002) are fitted to the apparent packing fraction (what the graduated cylinder shows) of each method's rested tap
+curve (vtap_validate.checks.tap_runs.curve_variant: the same bed and drop, read after a rest at 13-16 tap counts spaced
+in log n; the readings at the end of each tap's cycle catch the scaled beds still moving and are only plotted); the
+better law must reach R^2 >= 0.95 (the issue's threshold). The asymptote (rho_inf of the stretched exponential, the law
+whose asymptote is a parameter of the fit) of the 14 mm drop must lie above that of the 3 mm drop on the same bed recipe
+(the page says whether the two pours were the same bed), and so must the packing read after the same number of taps (the
+longest count both programs reached: the fit's asymptote of a short curve is loosely constrained, the reading is not).
+Caveat: over very many taps the reversible steady state of vibrated beds is denser at *lower* intensity (Nowak et al.
+1998); within a pharmacopoeia-length program the stronger drop compacts further, which is what is checked.
 """
 from __future__ import annotations
 
@@ -63,7 +62,7 @@ def run(ctx: Context) -> Outcome:
     outcome.comparisons.append(compare(f"apparent packing after {common} taps, 14 mm minus 3 mm drop", at14 - at3,
                                        at_least(0.0, "USP <616>: the stronger drop compacts further"),
                                        note=f"{at14:.4f} (14 mm) vs {at3:.4f} (3 mm)"))
-    same_bed = phi3[0] == phi14[0] and runs["usp616_method2"][1]["pour"] == runs["usp616_method1"][1]["pour"]
+    same_bed = runs["usp616_method2"][1]["pour"] == runs["usp616_method1"][1]["pour"]
     outcome.notes.append(f"poured beds: {'identical (a paired comparison)' if same_bed else 'different'}; apparent "
                          f"packing {phi3[0]:.4f} (3 mm program) and {phi14[0]:.4f} (14 mm program)")
     low, high = asymptotes["usp616_method2"], asymptotes["usp616_method1"]
