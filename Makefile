@@ -106,10 +106,10 @@ test-all: setup
 
 # The validation suite against published results (vtap_validate): docs/validation.md and its plots, regenerated.
 validate: setup
-	nice -n 10 $(VENV)/bin/vtap validate --quick -o docs/validation --markdown docs/validation.md
+	nice -n 10 $(VENV)/bin/vtap validate --quick --threads $(JOBS) --jobs $(JOBS) -o docs/validation --markdown docs/validation.md
 
 validate-full: setup
-	nice -n 10 $(VENV)/bin/vtap validate --full -o runs/validate-full
+	nice -n 10 $(VENV)/bin/vtap validate --full --threads $(JOBS) --jobs $(JOBS) -o runs/validate-full
 
 bench: setup
 	$(PY) engine/bench/bench_engine.py

@@ -100,6 +100,9 @@ def test_vtap_validate_refuses_bad_arguments():
     done = subprocess.run([str(VTAP), "validate", "--quick", "--full"], cwd=REPO, capture_output=True, text=True,
                           timeout=60)
     assert done.returncode == 2 and "not allowed with" in done.stderr
+    done = subprocess.run([str(VTAP), "validate", "--quick", "--jobs", "0", "-o", "/tmp/vtap-validate-nope"], cwd=REPO,
+                          capture_output=True, text=True, timeout=60)
+    assert done.returncode == 2 and "--jobs 0: allowed >= 1" in done.stderr
 
 
 @pytest.fixture(scope="module")
@@ -182,7 +185,8 @@ def test_the_rested_tap_curve_reads_the_same_bed_at_log_spaced_counts():
     assert full[0] == 1 and full[-1] == 2500 and len(full) == 16
     base = vtap_scenario.load_file(REPO / "scenarios" / "usp616_method2_scaled.yaml")
     v = curve_variant(base)
-    assert v.name == "usp616_method2_scaled_curve"
+    assert v.name == "usp616_method2_scaled_curve_s43" and v.seed == base.seed == 43
+    assert curve_variant(base, 45).name == "usp616_method2_scaled_curve_s45" and curve_variant(base, 45).seed == 45
     assert v.tap.schedule == curve_schedule(20, 40) and v.tap.extension_taps == 0 and v.tap.max_taps == 40
     # everything else (the bed, the drop, the rest before a reading) is the pharmacopoeia run's
     assert v.fill == base.fill and v.psd == base.psd and v.container == base.container
@@ -227,3 +231,71 @@ def test_a_cached_run_lacking_a_required_figure_is_run_again(tmp_path):
     again = RunCache(tmp_path, threads=1).run(scenario, require=("end_structure",))
     assert again["end_structure"] == first["end_structure"]  # run again, the same bits
     assert "end_structure" in json.loads(path.read_text(encoding="utf-8"))
+
+
+def test_runs_side_by_side_give_the_records_one_at_a_time_gives(tmp_path):
+    # run_many with jobs = 2 runs the missing scenarios in two worker processes: the records (every figure but the
+    # wall time) must be those of the same runs one after the other, each stored under its own key, and a second
+    # call must reuse them. Two seeds of the tiny bed (~10 s each).
+    import io
+
+    from vtap_validate.run_cache import RunCache, variant
+
+    base = vtap_scenario.load_file(REPO / "scenarios" / "tiny.yaml")
+    scenarios = [variant(base, f"tiny_s{seed}", {"seed": seed}) for seed in (5, 6)]
+    log = io.StringIO()
+    side = RunCache(tmp_path / "side", threads=2, jobs=2, stream=log).run_many(scenarios)
+    assert "2 runs, 2 side by side (1 thread(s) each)" in log.getvalue()  # the two threads of one run, shared
+    alone = RunCache(tmp_path / "alone", jobs=1).run_many(scenarios)
+
+    def figures(record):
+        return {k: v for k, v in record.items() if k != "wall_time_s"}
+
+    assert [figures(r) for r in side] == [figures(r) for r in alone]
+    assert side[0]["pour"] != side[1]["pour"]  # two seeds, two beds: the order was kept
+    assert sorted(p.name.split("-")[0] for p in (tmp_path / "side").glob("*.json")) == ["tiny_s5", "tiny_s6"]
+    log = io.StringIO()
+    again = RunCache(tmp_path / "side", jobs=2, stream=log).run_many(scenarios)
+    assert [figures(r) for r in again] == [figures(r) for r in side] and log.getvalue().count("reusing") == 2
+    with pytest.raises(ValueError, match="jobs = 0"):
+        RunCache(tmp_path, jobs=0)
+
+
+def _record(seed: int, phi, pour=None) -> dict:
+    n = list(range(len(phi)))
+    return {"scenario": f"s{seed}", "pour": pour or {"seed": seed}, "report": {"reading_taps": n[1:]},
+            "taps": {"tap_index": n, "packing_fraction": list(phi)}}
+
+
+def test_an_ensemble_averages_its_beds_and_pairs_them_seed_by_seed():
+    import numpy as np
+
+    from vtap_validate.checks.tap_runs import Ensemble, paired, paired_difference
+
+    low = Ensemble("3 mm", (1, 2, 3), tuple(_record(s, [0.50, 0.55 + 0.01 * s]) for s in (1, 2, 3)))
+    n, mean, se = low.mean_curve()
+    assert n.tolist() == [0, 1] and mean == pytest.approx([0.50, 0.57]) and se == pytest.approx([0.0, 0.01 / 3**0.5])
+    high = Ensemble("14 mm", (1, 2, 3), tuple(_record(s, [0.50, 0.56 + 0.01 * s + 0.001 * s]) for s in (1, 2, 3)))
+    assert paired(low, high)
+    other_beds = Ensemble("14 mm", (1, 2, 3), tuple(_record(s, [0.5, 0.6], {"seed": s + 9}) for s in (1, 2, 3)))
+    assert not paired(low, other_beds)
+    # differences 0.011, 0.012, 0.013: mean 0.012, standard error 0.001 / sqrt(3)
+    diff, se = paired_difference(low.curves()[1][:, 1], high.curves()[1][:, 1])
+    assert diff == pytest.approx(0.012) and se == pytest.approx(0.001 / 3**0.5)
+    assert math.isnan(paired_difference(np.array([0.5]), np.array([0.6]))[1])  # one pair: no error
+    single = Ensemble("full", (7,), (_record(7, [0.5, 0.6]),))
+    assert np.isnan(single.mean_curve()[2]).all()
+    mixed = Ensemble("3 mm", (1, 2), (_record(1, [0.5, 0.6]), _record(2, [0.5, 0.6, 0.61])))
+    with pytest.raises(ValueError, match="seed 2 was read at other tap counts"):
+        mixed.curves()
+
+
+def test_a_rise_within_its_standard_error_is_not_a_rise():
+    from vtap_validate.checks.compaction_law import RESOLVED_SIGMAS, _rise
+
+    assert _rise("d", 0.003, 0.001, "").passed                    # 3 sigma
+    assert not _rise("d", 0.001, 0.001, "").passed                # 1 sigma: within the scatter
+    assert not _rise("d", -0.004, 0.001, "").passed
+    c = _rise("d", 0.0021, 0.001, "n")
+    assert c.passed and c.measured == pytest.approx(2.1) and f"resolved at {RESOLVED_SIGMAS:g} sigma" in c.line()
+    assert _rise("d", 0.001, math.nan, "").passed and not _rise("d", -0.001, math.nan, "").passed  # no error known

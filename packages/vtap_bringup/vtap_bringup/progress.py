@@ -77,9 +77,10 @@ class TapProgress(StatusProgress):
     """update(tap, planned, density, phi) after every tap's feedback; close() at the end (also a context manager)."""
 
     def __init__(self, total: int, stream: Optional[TextIO] = None, disable: bool = False,
-                 period_s: float = STATUS_PERIOD_S, clock: Callable[[], float] = time.monotonic) -> None:
+                 period_s: float = STATUS_PERIOD_S, clock: Callable[[], float] = time.monotonic,
+                 prefix: str = "vtap run") -> None:
         super().__init__(int(total), stream=stream, disable=disable, period_s=period_s, clock=clock, unit="tap",
-                         desc="tapping", prefix="vtap run", label="tap ")
+                         desc="tapping", prefix=prefix, label="tap ")
 
     def update(self, tap_index: int, taps_planned: int, apparent_density_kgpm3: float,  # type: ignore[override]
                packing_fraction: float) -> None:

@@ -4,15 +4,23 @@ A run is vtap_bringup.headless_run.run_headless (the node set's steps without RO
 in the cache directory under <scenario name>-<key>.json, key = sha256 of the scenario's normal form and the engine
 version, so a second `vtap validate` (or the docs) reuses it and any change of scenario or engine runs it again.
 Several checks share runs (the USP curves serve the compaction, intensity and flowability checks).
+
+A check that needs several runs at once (an ensemble of seeds) asks run_many: with jobs > 1 the missing runs go to
+that many worker processes side by side, sharing the cores of one run (threads) between them. Small beds use two
+cores better as two one-thread runs than as one two-thread run, and a run's figures do not depend on the thread
+count or the process that made them.
 """
 from __future__ import annotations
 
+import concurrent.futures
 import hashlib
 import json
+import multiprocessing
+import os
 import pathlib
 import sys
 import time
-from typing import Any, Dict, Mapping, Optional, Sequence, TextIO
+from typing import Any, Dict, List, Mapping, Optional, Sequence, TextIO
 
 from vtap_scenario import Scenario
 
@@ -80,11 +88,14 @@ class RunCache:
     RuntimeError) gives a record with "error" (cached too: the same scenario fails the same way)."""
 
     def __init__(self, directory: pathlib.Path, stream: Optional[TextIO] = None, threads: int = 1,
-                 reuse: bool = True) -> None:
+                 reuse: bool = True, jobs: int = 1) -> None:
+        if int(jobs) < 1:
+            raise ValueError(f"jobs = {jobs!r}: allowed >= 1 (runs side by side in run_many)")
         self.directory = pathlib.Path(directory)
         self.stream = stream if stream is not None else sys.stderr
         self.threads = int(threads)
         self.reuse = reuse
+        self.jobs = int(jobs)
         self._memory: Dict[str, Dict[str, Any]] = {}
 
     def path_for(self, scenario: Scenario) -> pathlib.Path:
@@ -107,51 +118,106 @@ class RunCache:
         if record is not None:
             print(f"vtap validate: {scenario.name}: reusing {self.path_for(scenario)}", file=self.stream, flush=True)
             return record
-        import vtap_engine
+        return self._store(scenario, _run_guarded(scenario, self.threads, self.stream))
 
-        started = time.monotonic()
-        try:
-            record = self._run(scenario)
-        except (vtap_engine.BlowUpError, RuntimeError) as exc:  # the engine refused to go on: a finding, kept
-            record = {"scenario": scenario.name, "error": f"{type(exc).__name__}: {exc}",
-                      "engine_version": engine_version(), "wall_time_s": time.monotonic() - started,
-                      "scenario_yaml": scenario.to_yaml()}
-            print(f"vtap validate: {scenario.name}: FAILED: {record['error']}", file=self.stream, flush=True)
+    @property
+    def worker_threads(self) -> int:
+        """Engine threads of each of the runs side by side: the cores of one run (threads; 0 = all) shared by jobs."""
+        cores = self.threads if self.threads > 0 else (os.cpu_count() or 1)
+        return max(1, cores // self.jobs)
+
+    def run_many(self, scenarios: Sequence[Scenario], require: Sequence[str] = ()) -> List[Dict[str, Any]]:
+        """The records of several scenarios (in their order); the ones the cache lacks run `jobs` at a time in
+        worker processes of worker_threads threads each (their status lines go to this cache's stream)."""
+        missing = list({self.path_for(s).name: s for s in scenarios if self.cached(s, require) is None}.values())
+        done: Dict[str, Dict[str, Any]] = {}
+        if self.jobs > 1 and len(missing) > 1:
+            workers = min(self.jobs, len(missing))
+            print(f"vtap validate: {len(missing)} runs, {workers} side by side ({self.worker_threads} thread(s) "
+                  f"each)", file=self.stream, flush=True)
+            # spawn: a forked child would inherit the parent's engine threads and locks mid-state
+            context = multiprocessing.get_context("spawn")
+            with concurrent.futures.ProcessPoolExecutor(max_workers=workers, mp_context=context) as pool:
+                futures = [pool.submit(_run_in_worker, s, self.worker_threads) for s in missing]
+                # each stored when done: a suite stopped later keeps them
+                for s, future in zip(missing, futures, strict=True):
+                    done[self.path_for(s).name] = self._store(s, future.result())
+        return [done.get(self.path_for(s).name) or self.run(s, require) for s in scenarios]
+
+    def _store(self, scenario: Scenario, record: Dict[str, Any]) -> Dict[str, Any]:
         path = self.path_for(scenario)
         self.directory.mkdir(parents=True, exist_ok=True)
-        path.write_text(json.dumps(record, indent=1) + "\n", encoding="utf-8")
+        partial = path.with_suffix(".json.partial")  # written whole, then renamed: a reader never sees half a record
+        partial.write_text(json.dumps(record, indent=1) + "\n", encoding="utf-8")
+        partial.replace(path)
         self._memory[path.name] = record
         return record
 
-    def _run(self, scenario: Scenario) -> Dict[str, Any]:
-        from vtap_bringup.headless_run import pour, run_taps, summarise
-        from vtap_bringup.progress import TapProgress
-        from vtap_sim.experiment import Experiment
 
-        from vtap_validate.structure import interior_order
+class _LineStream:
+    """A worker's status stream: sys.stderr without a terminal (plain status lines; two tqdm bars from two
+    processes would overwrite each other)."""
 
-        started = time.monotonic()
-        exp = Experiment(scenario, threads=self.threads)
-        print(f"vtap validate: {scenario.name}: pouring ...", file=self.stream, flush=True)
-        poured = pour(exp)
-        overlap_poured = float(exp.diagnostics().get("max_overlap_ratio", float("nan")))
-        core_poured = core_packing_fraction(exp)
-        print(f"vtap validate: {scenario.name}: {poured.message}; {poured.state.particle_count} grains, "
-              f"apparent packing {poured.state.apparent_packing_fraction:.4f} "
-              f"({time.monotonic() - started:.0f} s)", file=self.stream, flush=True)
-        taps = None
-        if not scenario.pour_only:
-            with TapProgress(int(scenario.tap.schedule[-1]), stream=self.stream) as progress:
-                taps = run_taps(exp, progress=progress.update)
-        result = summarise(scenario, poured, taps)
-        record = result.to_dict()
-        record["engine_version"] = engine_version()
-        record["wall_time_s"] = time.monotonic() - started
-        record["pour"]["core_packing_fraction"] = core_poured
-        record["max_overlap_ratio_poured"] = overlap_poured
-        record["max_overlap_ratio_end"] = float(exp.diagnostics().get("max_overlap_ratio", float("nan")))
-        record["end_structure"] = interior_order(exp)
-        record["scenario_yaml"] = scenario.to_yaml()
-        print(f"vtap validate: {scenario.name}: done in {record['wall_time_s']:.0f} s ({result.program_message})",
-              file=self.stream, flush=True)
+    def write(self, text: str) -> int:
+        return sys.stderr.write(text)
+
+    def flush(self) -> None:
+        sys.stderr.flush()
+
+    def isatty(self) -> bool:
+        return False
+
+
+def _run_in_worker(scenario: Scenario, threads: int) -> Dict[str, Any]:
+    return _run_guarded(scenario, threads, _LineStream())
+
+
+def _run_guarded(scenario: Scenario, threads: int, stream: TextIO) -> Dict[str, Any]:
+    """The run's record; a run the engine stops gives a record with "error"."""
+    import vtap_engine
+
+    started = time.monotonic()
+    try:
+        return _run(scenario, threads, stream)
+    except (vtap_engine.BlowUpError, RuntimeError) as exc:  # the engine refused to go on: a finding, kept
+        record = {"scenario": scenario.name, "error": f"{type(exc).__name__}: {exc}",
+                  "engine_version": engine_version(), "wall_time_s": time.monotonic() - started,
+                  "scenario_yaml": scenario.to_yaml()}
+        print(f"vtap validate: {scenario.name}: FAILED: {record['error']}", file=stream, flush=True)
         return record
+
+
+def _run(scenario: Scenario, threads: int, stream: TextIO) -> Dict[str, Any]:
+    from vtap_bringup.headless_run import pour, run_taps, summarise
+    from vtap_bringup.progress import TapProgress
+    from vtap_sim.experiment import Experiment
+
+    from vtap_validate.structure import interior_order
+
+    started = time.monotonic()
+    exp = Experiment(scenario, threads=threads)
+    print(f"vtap validate: {scenario.name}: pouring ...", file=stream, flush=True)
+    poured = pour(exp)
+    overlap_poured = float(exp.diagnostics().get("max_overlap_ratio", float("nan")))
+    core_poured = core_packing_fraction(exp)
+    print(f"vtap validate: {scenario.name}: {poured.message}; {poured.state.particle_count} grains, "
+          f"apparent packing {poured.state.apparent_packing_fraction:.4f} "
+          f"({time.monotonic() - started:.0f} s)", file=stream, flush=True)
+    taps = None
+    if not scenario.pour_only:
+        # the scenario's name on every line: runs side by side (run_many) share one stream
+        with TapProgress(int(scenario.tap.schedule[-1]), stream=stream,
+                         prefix=f"vtap validate: {scenario.name}") as progress:
+            taps = run_taps(exp, progress=progress.update)
+    result = summarise(scenario, poured, taps)
+    record = result.to_dict()
+    record["engine_version"] = engine_version()
+    record["wall_time_s"] = time.monotonic() - started
+    record["pour"]["core_packing_fraction"] = core_poured
+    record["max_overlap_ratio_poured"] = overlap_poured
+    record["max_overlap_ratio_end"] = float(exp.diagnostics().get("max_overlap_ratio", float("nan")))
+    record["end_structure"] = interior_order(exp)
+    record["scenario_yaml"] = scenario.to_yaml()
+    print(f"vtap validate: {scenario.name}: done in {record['wall_time_s']:.0f} s ({result.program_message})",
+          file=stream, flush=True)
+    return record

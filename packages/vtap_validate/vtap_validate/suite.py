@@ -16,12 +16,12 @@ from vtap_validate.run_cache import RunCache
 def run_suite(mode: str, out_dir: pathlib.Path, scenarios_dir: pathlib.Path, cache_dir: pathlib.Path,
               only: Sequence[str] = (), reuse: bool = True, markdown_path: Optional[pathlib.Path] = None,
               command: str = "vtap validate", stream: Optional[TextIO] = None,
-              threads: int = 1) -> Tuple[int, List[Tuple[Check, Outcome]]]:
+              threads: int = 1, jobs: int = 1) -> Tuple[int, List[Tuple[Check, Outcome]]]:
     """Returns (exit status: 0 all deciding checks passed, 1 one failed or errored; the outcomes)."""
     stream = stream or sys.stdout
     checks, notes = checks_for(mode, only)
     out_dir.mkdir(parents=True, exist_ok=True)
-    cache = RunCache(cache_dir, threads=threads, reuse=reuse)
+    cache = RunCache(cache_dir, threads=threads, reuse=reuse, jobs=jobs)
     ctx = Context(mode=mode, cache=cache, scenarios_dir=scenarios_dir, out_dir=out_dir)
     for n in notes:
         print(f"vtap validate: note: {n}", file=stream, flush=True)

@@ -31,6 +31,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--no-reuse", action="store_true", help="run every scenario again (ignore the cache)")
     parser.add_argument("--check", action="append", default=[], metavar="NAME", help="only this check (repeatable)")
     parser.add_argument("--threads", type=int, default=1, help="engine threads per run (default 1)")
+    parser.add_argument("--jobs", type=int, default=1,
+                        help="runs side by side where a check needs several (seed ensembles), sharing the --threads "
+                             "of one run (default 1; --threads 2 --jobs 2: two one-thread runs at once)")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -44,6 +47,9 @@ def run(args: argparse.Namespace) -> int:
     if args.threads < 0:
         print(f"vtap validate: --threads {args.threads}: allowed >= 0 (0 = all cores)", file=sys.stderr)
         return 2
+    if args.jobs < 1:
+        print(f"vtap validate: --jobs {args.jobs}: allowed >= 1", file=sys.stderr)
+        return 2
     out = pathlib.Path(args.out) if args.out else pathlib.Path("runs") / \
         f"validate-{args.mode}-{time.strftime('%Y%m%d-%H%M%S')}"
     command = "vtap validate " + " ".join(shlex.quote(a) for a in sys.argv[2:]) if len(sys.argv) > 1 and \
@@ -52,7 +58,7 @@ def run(args: argparse.Namespace) -> int:
         status, _ = run_suite(args.mode, out, scenarios, pathlib.Path(args.cache), only=args.check,
                               reuse=not args.no_reuse,
                               markdown_path=pathlib.Path(args.markdown) if args.markdown else None,
-                              command=command.strip(), threads=args.threads)
+                              command=command.strip(), threads=args.threads, jobs=args.jobs)
     except ValueError as exc:
         print(f"vtap validate: {exc}", file=sys.stderr)
         return 2

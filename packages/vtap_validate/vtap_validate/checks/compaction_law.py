@@ -3,11 +3,16 @@
 Both laws of vtap_report.compaction_laws (inverse-logarithmic, Knight et al. 1995; stretched exponential, Philippe &
 Bideau 2002) are fitted to the apparent packing fraction (what the graduated cylinder shows) of each method's rested tap
 curve (vtap_validate.checks.tap_runs.curve_variant: the same bed and drop, read after a rest at 13-16 tap counts spaced
-in log n; the readings at the end of each tap's cycle catch the scaled beds still moving and are only plotted); the
-better law must reach R^2 >= 0.95 (the issue's threshold). The asymptote (rho_inf of the stretched exponential, the law
-whose asymptote is a parameter of the fit) of the 14 mm drop must lie above that of the 3 mm drop on the same bed recipe
-(the page says whether the two pours were the same bed), and so must the packing read after the same number of taps (the
-longest count both programs reached: the fit's asymptote of a short curve is loosely constrained, the reading is not).
+in log n; the readings at the end of each tap's cycle catch the scaled beds still moving and are only plotted), averaged
+over the method's ensemble of beds (tap_runs.curve_ensembles: 8 seeds in quick mode, as Knight et al. averaged
+repeated runs); the better law must reach R^2 >= 0.95 (the issue's threshold) on that mean curve.
+
+The stronger drop must compact further: the 14 mm drop's packing read after the same number of taps (the longest count
+both programs reached) must exceed the 3 mm drop's, and so must the asymptote (rho_inf of the stretched exponential
+fitted to the mean curves, the law whose asymptote is a parameter of the fit; a short curve constrains it loosely).
+Each difference must be resolved: at least RESOLVED_SIGMAS standard errors above zero (the reading's error from the
+paired beds, the asymptote's from the two fits), since a difference within the seed-to-seed scatter says nothing
+about the drops. With one run per method (full mode) the reading's difference is only required to be positive.
 Caveat: over very many taps the reversible steady state of vibrated beds is denser at *lower* intensity (Nowak et al.
 1998); within a pharmacopoeia-length program the stronger drop compacts further, which is what is checked.
 """
@@ -17,58 +22,94 @@ import math
 
 import numpy as np
 
-from vtap_report.compaction_laws import fit_all
+from vtap_report.compaction_laws import fit_all, fit_law
 from vtap_validate import correlations as corr
 from vtap_validate.checks import plotting
-from vtap_validate.checks.tap_runs import curve, curve_runs, r_squared, rested_curve
+from vtap_validate.checks.tap_runs import curve, curve_ensembles, paired, paired_difference, r_squared
 from vtap_validate.comparison import at_least, compare
 from vtap_validate.registry import FULL, QUICK, Check, Context, Outcome
 
 MIN_R2 = 0.95
+RESOLVED_SIGMAS = 2.0  # a rise smaller than twice its standard error is not told apart from the scatter (~95 %)
+RISE_SOURCE = "USP <616>: the stronger drop compacts further"
+
+
+def _rise(quantity: str, diff: float, se: float, note: str):
+    """The comparison of a difference that must be positive: in standard errors when the error is known."""
+    if math.isfinite(se) and se > 0:
+        return compare(f"{quantity}, in standard errors", diff / se,
+                       at_least(RESOLVED_SIGMAS, f"{RISE_SOURCE}, resolved at {RESOLVED_SIGMAS:g} sigma"), fmt=".2f",
+                       note=f"{diff:+.4f} +/- {se:.4f}; {note}")
+    return compare(quantity, diff, at_least(0.0, RISE_SOURCE), note=note)
 
 
 def run(ctx: Context) -> Outcome:
     outcome = Outcome()
-    runs = curve_runs(ctx)
+    ensembles = curve_ensembles(ctx)
     fig, ax = plotting.figure()
-    asymptotes = {}
+    fits_of = {}
     rows = []
-    for (base, (label, rec)), colour in zip(runs.items(), ("tab:blue", "tab:red"), strict=True):
-        n, phi = rested_curve(rec)
+    for (base, ens), colour in zip(ensembles.items(), ("tab:blue", "tab:red"), strict=True):
+        n, phi, se = ens.mean_curve()
         fits = fit_all(n, phi)
+        fits_of[base] = fits
         r2 = {name: (r_squared(phi, f.predict(n)) if f.ok else math.nan) for name, f in fits.items()}
         best = max(r2, key=lambda k: -1.0 if math.isnan(r2[k]) else r2[k])
-        se = fits["stretched_exp"]
-        asymptotes[base] = se.values.get("rho_inf", math.nan) if se.ok else math.nan
-        outcome.comparisons.append(compare(f"{label}: R^2 of the best compaction law ({best})", r2[best],
+        beds = f"mean of {len(ens.seeds)} beds" if len(ens.seeds) > 1 else f"seed {ens.seeds[0]}"
+        outcome.comparisons.append(compare(f"{ens.label}: R^2 of the best compaction law ({best}), {beds}", r2[best],
                                            at_least(MIN_R2, f"{corr.KNIGHT_1995.split(':')[0]} / "
                                                             f"{corr.PHILIPPE_BIDEAU_2002.split(':')[0]}")))
+        _, each = ens.curves()
+        if len(ens.seeds) > 1:
+            single = [(row, fit_law(best, n, row)) for row in each]
+            single_r2 = [r_squared(row, f.predict(n)) if f.ok else math.nan for row, f in single]
+            outcome.notes.append(f"{ens.label}: {best} fitted to each bed alone (seeds {ens.seeds[0]}-"
+                                 f"{ens.seeds[-1]}): R^2 " + ", ".join(f"{v:.3f}" for v in single_r2)
+                                 + " (one bed's readings scatter about the law; their mean follows it)")
         for name, f in fits.items():
             vals = ", ".join(f"{k} = {v:.4g} ± {f.errors[k]:.2g}" for k, v in f.values.items()) if f.ok else f.message
-            rows.append((label, name, f"{r2[name]:.4f}" if not math.isnan(r2[name]) else "n/a", vals))
-        n_all, phi_all = curve(rec)
-        ax.plot(n_all, phi_all, ".", ms=2, color=colour, alpha=0.35, label=f"{label}: end of each tap (moving)")
-        ax.plot(n, phi, "o", ms=4, color=colour, label=f"{label}: at rest")
+            rows.append((ens.label, name, f"{r2[name]:.4f}" if not math.isnan(r2[name]) else "n/a", vals))
+        for record in ens.records:
+            n_all, phi_all = curve(record)
+            ax.plot(n_all, phi_all, ".", ms=1.5, color=colour, alpha=0.25)
+        for row in each:
+            ax.plot(n, row, "-", lw=0.5, color=colour, alpha=0.35)
+        ax.errorbar(n, phi, yerr=None if np.isnan(se).all() else se, fmt="o", ms=4, color=colour, capsize=2,
+                    label=f"{ens.label}: at rest, {beds}")
         dense = np.linspace(0, n.max(), 300)
         for name, style in (("inverse_log", "--"), ("stretched_exp", "-")):
             if fits[name].ok:
                 ax.plot(dense, fits[name].predict(dense), style, color=colour, lw=1,
                         label=f"{name} (R² {r2[name]:.3f})")
-    outcome.tables.append(("Compaction-law fits to the apparent packing fraction (rested readings)",
+    outcome.tables.append(("Compaction-law fits to the mean apparent packing fraction (rested readings)",
                            ("run", "law", "R^2", "parameters ± 1σ"), rows))
-    (n3, phi3), (n14, phi14) = (rested_curve(runs[b][1]) for b in ("usp616_method2", "usp616_method1"))
+    low, high = ensembles["usp616_method2"], ensembles["usp616_method1"]
+    (n3, each3), (n14, each14) = low.curves(), high.curves()
     common = int(max(set(n3.tolist()) & set(n14.tolist())))  # the largest count both curves read
-    at3, at14 = float(phi3[n3 == common][0]), float(phi14[n14 == common][0])
-    outcome.comparisons.append(compare(f"apparent packing after {common} taps, 14 mm minus 3 mm drop", at14 - at3,
-                                       at_least(0.0, "USP <616>: the stronger drop compacts further"),
-                                       note=f"{at14:.4f} (14 mm) vs {at3:.4f} (3 mm)"))
-    same_bed = runs["usp616_method2"][1]["pour"] == runs["usp616_method1"][1]["pour"]
-    outcome.notes.append(f"poured beds: {'identical (a paired comparison)' if same_bed else 'different'}; apparent "
-                         f"packing {phi3[0]:.4f} (3 mm program) and {phi14[0]:.4f} (14 mm program)")
-    low, high = asymptotes["usp616_method2"], asymptotes["usp616_method1"]
-    outcome.comparisons.append(compare("asymptotic packing, 14 mm minus 3 mm drop (stretched exp. rho_inf)",
-                                       high - low, at_least(0.0, "USP <616>: the stronger drop compacts further"),
-                                       note=f"rho_inf = {high:.4f} (14 mm) vs {low:.4f} (3 mm)"))
+    at3, at14 = each3[:, n3 == common][:, 0], each14[:, n14 == common][:, 0]
+    is_paired = paired(low, high)
+    if is_paired:
+        diff, se = paired_difference(at3, at14)
+        pairs = ", ".join(f"{s}: {b - a:+.4f}" for s, a, b in zip(low.seeds, at3, at14, strict=True))
+        note = f"{len(low.seeds)} paired beds (seed: 14 mm minus 3 mm) {pairs}"
+    else:  # different beds: each side's own scatter
+        diff = float(at14.mean() - at3.mean())
+        se = math.hypot(*(float(v.std(ddof=1) / math.sqrt(v.size)) if v.size > 1 else math.nan for v in (at3, at14)))
+        note = f"{at14.mean():.4f} (14 mm, seeds {high.seeds}) vs {at3.mean():.4f} (3 mm, seeds {low.seeds})"
+    outcome.comparisons.append(_rise(f"apparent packing after {common} taps, 14 mm minus 3 mm drop", diff, se, note))
+    outcome.notes.append(f"poured beds: {'identical seed by seed (paired comparisons)' if is_paired else 'different'}; "
+                         f"mean apparent packing {each3[:, 0].mean():.4f} (3 mm program) and {each14[:, 0].mean():.4f} "
+                         f"(14 mm program)")
+    se_fit = {b: fits_of[b]["stretched_exp"] for b in ensembles}
+    if all(f.ok for f in se_fit.values()):
+        lo_f, hi_f = se_fit["usp616_method2"], se_fit["usp616_method1"]
+        a_diff = hi_f.values["rho_inf"] - lo_f.values["rho_inf"]
+        a_se = math.hypot(hi_f.errors["rho_inf"], lo_f.errors["rho_inf"])
+        a_note = f"rho_inf = {hi_f.values['rho_inf']:.4f} (14 mm) vs {lo_f.values['rho_inf']:.4f} (3 mm), fits' 1σ"
+    else:
+        a_diff, a_se, a_note = math.nan, math.nan, "the stretched exponential did not fit both mean curves"
+    outcome.comparisons.append(_rise("asymptotic packing, 14 mm minus 3 mm drop (stretched exp. rho_inf)", a_diff,
+                                     a_se, a_note))
     ax.set_xscale("symlog", linthresh=1.0)
     ax.set_xlabel("taps n")
     ax.set_ylabel("apparent packing fraction")

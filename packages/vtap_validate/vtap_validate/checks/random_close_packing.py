@@ -2,11 +2,14 @@
 
 Measured: the exact bulk packing fraction (away from the wall, floor and surface by 2 diameters: the bed's interior,
 the packing RCP refers to) of the tapped monodisperse runs: both USP methods' rested tap curves
-(vtap_validate.checks.tap_runs.curve_variant: read after a rest, the bed still) and the paper's 4 mm cases 3 and 4
-(read after every tap, at the end of its cycle). Compared: no reading above 0.65 (a random packing of equal spheres
-cannot be denser without crystallising); the bed compacts (last reading above the poured one); and, for programs of
-at least 10 taps, the asymptote of the stretched exponential fitted to that curve lies in 0.63-0.65. Short (quick)
-programs pin the asymptote down poorly: the fit may miss the band, which is then reported, not hidden.
+(vtap_validate.checks.tap_runs.curve_variant: read after a rest, the bed still; in quick mode each an ensemble of 8
+beds, tap_runs.curve_ensembles) and the paper's 4 mm cases 3 and 4 (read after every tap, at the end of its cycle).
+Compared, on the mean curve (the ensemble's estimate of the packing: one bed's interior holds about 76 grains, and
+its readings scatter by about +/- 0.01 as grains cross the sampled region's bounds): no reading above 0.65 (a random
+packing of equal spheres cannot be denser without crystallising); the bed compacts (the last reading above the poured
+one); and, for programs of at least 10 taps, the asymptote of the stretched exponential fitted to it lies in
+0.63-0.65. The table gives the largest reading of any single bed beside it. Short (quick) programs
+pin the asymptote down poorly: the fit may miss the band, which is then reported, not hidden.
 
 One extra curve, shown but not checked: the scaled 3 mm drop with glass beads' friction (the wall-effect scenario's
 0.092, grains and wall) instead of 0.5, to show which side of the band friction puts a tapped bed of equal spheres on:
@@ -22,7 +25,7 @@ from vtap_report.compaction_laws import fit_law
 from vtap_validate import correlations as corr
 from vtap_validate import structure
 from vtap_validate.checks import plotting
-from vtap_validate.checks.tap_runs import curve, curve_runs, curve_variant, rested_curve, run_named
+from vtap_validate.checks.tap_runs import curve, curve_ensembles, curve_variant, rested_curve, run_named
 from vtap_validate.comparison import at_least, at_most, compare, in_range
 from vtap_validate.registry import FULL, QUICK, Check, Context, Outcome
 from vtap_validate.run_cache import require_ok, variant
@@ -42,12 +45,19 @@ def _order_text(order: dict) -> str:
 
 def run(ctx: Context) -> Outcome:
     outcome = Outcome()
-    runs = [(label, rested_curve(rec, "bulk_packing_fraction")) for label, rec in curve_runs(ctx).values()]
-    runs += [(label, curve(run_named(ctx, base), "bulk_packing_fraction")) for base, label in MONO_TABLE_CASES]
+    key = "bulk_packing_fraction"
+    runs = []  # (label, tap counts, the curve compared, the beds' curves)
+    for ens in curve_ensembles(ctx).values():
+        n, mean, _ = ens.mean_curve(key)
+        label = ens.label if len(ens.seeds) == 1 else f"{ens.label}, mean of {len(ens.seeds)} beds"
+        runs.append((label, n, mean, ens.curves(key)[1]))
+    for base, label in MONO_TABLE_CASES:
+        n, phi = curve(run_named(ctx, base), key)
+        runs.append((label, n, phi, phi[None, :]))
     fig, ax = plotting.figure()
     ax.axhspan(corr.RCP_LOW, corr.RCP_HIGH, color="0.85", label="random close packing 0.63-0.65")
     rows = []
-    for label, (n, phi) in runs:
+    for label, n, phi, each in runs:
         fit = fit_law("stretched_exp", n, phi)
         asymptote = fit.values["rho_inf"] if fit.ok else math.nan
         err = fit.errors["rho_inf"] if fit.ok else math.nan
@@ -60,11 +70,15 @@ def run(ctx: Context) -> Outcome:
                                                in_range(corr.RCP_LOW, corr.RCP_HIGH, "RCP"),
                                                note=f"± {err:.2g} (1σ)" if fit.ok else fit.message))
         rows.append((label, f"{int(n[-1])}", f"{phi[0]:.4f}", f"{phi[-1]:.4f}", f"{phi.max():.4f}",
-                     f"{asymptote:.4f} ± {err:.2g}" if fit.ok else "no fit"))
-        ax.plot(n, phi, "o-", ms=3, lw=1, label=label)
+                     f"{each.max():.4f}", f"{asymptote:.4f} ± {err:.2g}" if fit.ok else "no fit"))
+        line, = ax.plot(n, phi, "o-", ms=3, lw=1, label=label)
+        if each.shape[0] > 1:
+            for row in each:
+                ax.plot(n, row, "-", lw=0.5, alpha=0.3, color=line.get_color())
     probe_label, (n, phi), order, base_phi, base_order, mu, mu_glass = friction_probe(ctx)
     fit = fit_law("stretched_exp", n, phi)
-    rows.append((f"{probe_label} (not checked)", f"{int(n[-1])}", f"{phi[0]:.4f}", f"{phi[-1]:.4f}", f"{phi.max():.4f}",
+    rows.append((f"{probe_label} (not checked)", f"{int(n[-1])}", f"{phi[0]:.4f}", f"{phi[-1]:.4f}",
+                 f"{phi.max():.4f}", f"{phi.max():.4f}",
                  f"{fit.values['rho_inf']:.4f} ± {fit.errors['rho_inf']:.2g}" if fit.ok else "no fit"))
     ax.plot(n, phi, "s--", ms=3, lw=1, mfc="none", color="0.3", label=f"{probe_label} (not checked)")
     crystals = order["crystal_like_fraction"] >= CRYSTAL_LIKE_FRACTION
@@ -82,7 +96,8 @@ def run(ctx: Context) -> Outcome:
         f"Wolde et al. 1996; FCC: q6 0.575, all crystal-like): friction {mu:g}: {_order_text(base_order)}; friction "
         f"{mu_glass:g}: {_order_text(order)}")
     outcome.tables.append(("Bulk packing fraction of tapped equal spheres",
-                           ("run", "taps", "poured", "last", "largest", "asymptote (stretched exp.)"), rows))
+                           ("run", "taps", "poured", "last", "largest", "largest of one bed",
+                            "asymptote (stretched exp.)"), rows))
     outcome.notes.append(corr.RCP_SOURCE)
     ax.set_xlabel("taps n")
     ax.set_ylabel("bulk packing fraction (interior)")

@@ -8,10 +8,18 @@ below the rested ones of the same run). A compaction law describes a bed at rest
 tap, with the bed still), so the laws are fitted to rested readings: curve_variant reads the bed after a rest at
 CURVE_READINGS tap counts spaced evenly in log(n) (fewer where rounding merges them: 13 for 40 taps), up to twice
 the pharmacopoeia's last scheduled count.
+
+A scaled bed holds 460 grains: one bed's rested readings scatter by about +/- 0.003 from one seed to the next, as
+much as the two drops differ. In quick mode each method's curve is therefore an ensemble of ENSEMBLE_SIZE beds,
+seeds ensemble_seeds(): the same seeds for both methods, so that each seed gives a pair of runs tapping the same
+poured bed (the scaled programs pour the same recipe into the same cylinder), and a difference between the drops is
+measured pair by pair with its standard error. Full mode runs each full-size scenario's own seed (the two methods'
+cylinders differ: no pairs; hours per run).
 """
 from __future__ import annotations
 
-from typing import Dict, Tuple
+from dataclasses import dataclass
+from typing import Dict, Optional, Tuple
 
 import numpy as np
 
@@ -19,6 +27,8 @@ from vtap_validate.registry import QUICK, Context
 from vtap_validate.run_cache import require_ok, variant
 
 CURVE_READINGS = 16  # rested readings of a curve besides the poured one: enough for a 4-parameter law
+# beds per method in quick mode: 8 pairs (~18 min on two cores) resolve a difference of ~0.0025 in apparent packing
+ENSEMBLE_SIZE = 8
 
 METHODS = (("usp616_method2", "3 mm drop (USP method 2)"), ("usp616_method1", "14 mm drop (USP method 1)"))
 
@@ -45,18 +55,69 @@ def curve_schedule(last_scheduled: int, max_taps: int, readings: int = CURVE_REA
     return tuple(int(c) for c in counts)
 
 
-def curve_variant(scenario):
-    """The scenario read after a rest at curve_schedule's counts (no extension rule: the schedule is the program)."""
+def curve_variant(scenario, seed: Optional[int] = None):
+    """The scenario read after a rest at curve_schedule's counts (no extension rule: the schedule is the program),
+    poured with `seed` (default the scenario's own)."""
     tap = scenario.tap
+    seed = int(scenario.seed if seed is None else seed)
     schedule = curve_schedule(tap.schedule[-1], tap.max_taps)
-    return variant(scenario, f"{scenario.name}_curve", {"tap.schedule": list(schedule), "tap.extension_taps": 0,
-                                                         "tap.max_taps": schedule[-1]})
+    return variant(scenario, f"{scenario.name}_curve_s{seed}", {"tap.schedule": list(schedule), "tap.extension_taps": 0,
+                                                                "tap.max_taps": schedule[-1], "seed": seed})
 
 
-def curve_runs(ctx: Context) -> Dict[str, Tuple[str, dict]]:
-    """{base name: (label, run record)} of both methods' rested tap curves."""
-    return {base: (label, require_ok(ctx.cache.run(curve_variant(ctx.scenario(scenario_name(base, ctx.mode))))))
-            for base, label in METHODS}
+def ensemble_seeds(ctx: Context, base: str) -> Tuple[int, ...]:
+    """The seeds of a method's curve ensemble: in quick mode ENSEMBLE_SIZE seeds from the 3 mm scenario's own, the
+    same for both methods (pairs); in full mode the scenario's own seed."""
+    if ctx.mode != QUICK:
+        return (int(ctx.scenario(scenario_name(base, ctx.mode)).seed),)
+    first = int(ctx.scenario(scenario_name(METHODS[0][0], ctx.mode)).seed)
+    return tuple(range(first, first + ENSEMBLE_SIZE))
+
+
+@dataclass(frozen=True)
+class Ensemble:
+    """One method's rested curves over several beds: the tap counts, the seeds and their records (in order)."""
+
+    label: str
+    seeds: Tuple[int, ...]
+    records: Tuple[dict, ...]
+
+    def curves(self, key: str = "packing_fraction") -> Tuple[np.ndarray, np.ndarray]:
+        """(tap counts, values [bed, reading]): every bed's rested curve (the same counts: one program)."""
+        pairs = [rested_curve(r, key) for r in self.records]
+        n = pairs[0][0]
+        for seed, (other, _) in zip(self.seeds, pairs, strict=True):
+            if not np.array_equal(other, n):
+                raise ValueError(f"{self.label}: the bed of seed {seed} was read at other tap counts")
+        return n, np.vstack([phi for _, phi in pairs])
+
+    def mean_curve(self, key: str = "packing_fraction") -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(tap counts, mean over the beds, standard error of that mean: NaN for a single bed)."""
+        n, values = self.curves(key)
+        k = values.shape[0]
+        se = values.std(axis=0, ddof=1) / np.sqrt(k) if k > 1 else np.full(values.shape[1], np.nan)
+        return n, values.mean(axis=0), se
+
+
+def curve_ensembles(ctx: Context) -> Dict[str, Ensemble]:
+    """{base name: Ensemble} of both methods' rested tap curves (all missing runs at once: cache.run_many)."""
+    plan = {base: (label, ensemble_seeds(ctx, base)) for base, label in METHODS}
+    scenarios = {base: [curve_variant(ctx.scenario(scenario_name(base, ctx.mode)), s) for s in seeds]
+                 for base, (_, seeds) in plan.items()}
+    records = iter(ctx.cache.run_many([s for group in scenarios.values() for s in group]))
+    return {base: Ensemble(label, seeds, tuple(require_ok(next(records)) for _ in seeds))
+            for base, (label, seeds) in plan.items()}
+
+
+def paired(a: Ensemble, b: Ensemble) -> bool:
+    """Whether each seed of the two ensembles tapped the same poured bed (their pour records are identical)."""
+    return a.seeds == b.seeds and all(x["pour"] == y["pour"] for x, y in zip(a.records, b.records, strict=True))
+
+
+def paired_difference(a: np.ndarray, b: np.ndarray) -> Tuple[float, float]:
+    """(mean of b - a over the pairs, its standard error; NaN for one pair)."""
+    d = np.asarray(b, dtype=np.float64) - np.asarray(a, dtype=np.float64)
+    return float(d.mean()), (float(d.std(ddof=1) / np.sqrt(d.size)) if d.size > 1 else float("nan"))
 
 
 def rested_curve(record: dict, key: str = "packing_fraction") -> Tuple[np.ndarray, np.ndarray]:
