@@ -299,3 +299,23 @@ def test_a_rise_within_its_standard_error_is_not_a_rise():
     c = _rise("d", 0.0021, 0.001, "n")
     assert c.passed and c.measured == pytest.approx(2.1) and f"resolved at {RESOLVED_SIGMAS:g} sigma" in c.line()
     assert _rise("d", 0.001, math.nan, "").passed and not _rise("d", -0.001, math.nan, "").passed  # no error known
+
+
+def test_the_rcp_check_taps_a_wide_bed_and_the_same_program_on_the_usp_cylinder(tmp_path):
+    from vtap_validate.checks import random_close_packing as rcp
+    from vtap_validate.registry import QUICK, Context
+    from vtap_validate.run_cache import RunCache
+
+    ctx = Context(mode=QUICK, cache=RunCache(tmp_path), scenarios_dir=REPO / "scenarios", out_dir=tmp_path)
+    wide, narrow = rcp.long_program_scenarios(ctx)
+    usp = ctx.scenario(rcp.NARROW_BED_OF)
+    assert wide.container.diameter_m / wide.psd.mean_diameter_m == pytest.approx(16.0)
+    assert (narrow.container.diameter_m, narrow.fill.count) == (usp.container.diameter_m, usp.fill.count)
+    assert narrow.container.diameter_m / narrow.psd.mean_diameter_m == pytest.approx(8.0)
+    # the same grains, drop, program and seed; only the cylinder and the count differ
+    assert (narrow.tap, narrow.psd, narrow.materials, narrow.seed) == (wide.tap, wide.psd, wide.materials, wide.seed)
+    assert (wide.tap.amplitude_m, wide.tap.frequency_hz, wide.materials) == \
+        (usp.tap.amplitude_m, usp.tap.frequency_hz, usp.materials)
+    # both beds about 8 diameters deep: the counts scale with the cross-section
+    widening = wide.container.diameter_m / usp.container.diameter_m
+    assert wide.fill.count / narrow.fill.count == pytest.approx(widening ** 2)

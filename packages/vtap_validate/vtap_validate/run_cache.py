@@ -83,8 +83,9 @@ def require_ok(record: Dict[str, Any]) -> Dict[str, Any]:
 
 class RunCache:
     """run(scenario) -> the run's record (a dict: vtap_bringup.headless_run.HeadlessResult.to_dict() plus the
-    engine version, wall time, the largest overlap of the settled bed and the interior's bond order at the end,
-    end_structure: vtap_validate.structure.interior_order). A run the engine stops (BlowUpError, a
+    engine version, wall time, the largest overlap of the settled bed, and at the end the interior's bond order
+    (end_structure: vtap_validate.structure.interior_order) and the radial packing profile (end_radial_packing:
+    vtap_validate.radial.radial_packing)). A run the engine stops (BlowUpError, a
     RuntimeError) gives a record with "error" (cached too: the same scenario fails the same way)."""
 
     def __init__(self, directory: pathlib.Path, stream: Optional[TextIO] = None, threads: int = 1,
@@ -192,6 +193,7 @@ def _run(scenario: Scenario, threads: int, stream: TextIO) -> Dict[str, Any]:
     from vtap_bringup.progress import TapProgress
     from vtap_sim.experiment import Experiment
 
+    from vtap_validate.radial import radial_packing
     from vtap_validate.structure import interior_order
 
     started = time.monotonic()
@@ -217,6 +219,7 @@ def _run(scenario: Scenario, threads: int, stream: TextIO) -> Dict[str, Any]:
     record["max_overlap_ratio_poured"] = overlap_poured
     record["max_overlap_ratio_end"] = float(exp.diagnostics().get("max_overlap_ratio", float("nan")))
     record["end_structure"] = interior_order(exp)
+    record["end_radial_packing"] = radial_packing(exp)
     record["scenario_yaml"] = scenario.to_yaml()
     print(f"vtap validate: {scenario.name}: done in {record['wall_time_s']:.0f} s ({result.program_message})",
           file=stream, flush=True)
