@@ -7,19 +7,21 @@
 # approach 0.63-0.65 and never exceed it.
 #
 # The bed: the scaled USP method 2 program's grains, material and 3 mm drop at 8 Hz (usp616_method2_scaled), in a
-# cylinder twice as wide (64 mm: D/d = 16, 1840 grains, a bed about 8 diameters deep), tapped 150 taps instead of
-# 40 and read at rest at 18 counts spaced in log n. Why wider: a wall orders the grains next to it in shells that
-# reach about 4 d into the bed (vtap validate measured annuli of 0.58-0.68 there after tapping); the USP beds'
-# 32 mm (D/d = 8) leave a core 2 d off the wall that lies within those shells, and their interior packs above 0.65
-# when tapped long (0.654 after 400 taps, session 13), without crystallising. Here the core 2 d off the wall, floor
-# and surface (the scenarios' default measurement) holds about 600 grains, half of them more than 4 d from the wall.
+# cylinder twice as wide (64 mm: D/d = 16, 1840 grains, a bed about 8 diameters deep), tapped 150 times instead of
+# 40 and read at rest at 18 counts spaced in log n. Why wider: the interior that RCP refers to (2 d off the wall,
+# floor and surface, the scenarios' default measurement) holds about 600 grains here against about 75 in the USP
+# beds' 32 mm (D/d = 8), whose readings are samples that scatter by about +/- 0.01 (single readings pass 0.65 at
+# times: one D/d = 8 bed tapped 400 times read 0.659 at its largest, 0.648 at the end); and a wall orders the grains
+# next to it into shells over a few diameters (Mueller 1992, Powder Technol. 72, 269), which a D/d = 8 interior
+# lies within. vtap validate shows the same program on the USP cylinder beside this bed, and the radial profiles.
 #
 # Material: glass-like spheres (2500 kg/m^3, restitution 0.5, friction 0.5), Young's modulus softened to 5e6 Pa for
 # a usable time step (as scenarios/tiny.yaml).
 #
-# What to expect: about 10-17 minutes here on two threads. Measured (2026-12-23, seed 43): bulk packing 0.594
-# poured, 0.640 after 150 taps, largest 0.643; the stretched exponential's asymptote 0.642 +/- 0.001; 3.5 % of the
-# interior's grains crystal-like (q6, ten Wolde's criterion).
+# What to expect: 17-18 minutes here on one thread beside another run. Measured (2026-12-23, seed 43): bulk packing
+# 0.594 poured, 0.640 after 150 taps, largest 0.643; the stretched exponential's asymptote 0.642 +/- 0.001; 3.5 % of
+# the interior's 605 grains crystal-like (q6, ten Wolde's criterion). The same program at D/d = 8: 0.588 poured,
+# 0.647 after 150 taps (its largest), asymptote 0.638 +/- 0.004.
 name: rcp_tapped_wide_scaled
 description: >-
   Equal 4 mm spheres in a 64 mm cylinder (D/d = 16, 1840 grains), 150 taps of a 3 mm drop at 8 Hz, read at rest at

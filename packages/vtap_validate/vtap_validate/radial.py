@@ -2,7 +2,7 @@
 
 A flat or curved wall makes the first layer of spheres touch it, the second nest in the first, and so on: the packing
 fraction oscillates with the distance from the wall, with a period of about one diameter, and the oscillation decays
-over a few diameters (Mueller 1992, Chem. Eng. Sci. 47, 3409). Measured exactly (vtap_engine.measure's solid volume
+over a few diameters (Mueller 1992, Powder Technol. 72, 269). Measured exactly (vtap_engine.measure's solid volume
 of a coaxial cylinder, no sampling): the solid fraction of annuli STEP_D mean diameters wide, between the floor and the
 free surface less the scenario's floor and surface gaps.
 """

@@ -10,7 +10,7 @@ repeated runs); the better law must reach R^2 >= 0.95 (the issue's threshold) on
 The stronger drop must compact further: the 14 mm drop's packing read after the same number of taps (the longest count
 both programs reached) must exceed the 3 mm drop's, and so must the asymptote (rho_inf of the stretched exponential
 fitted to the mean curves, the law whose asymptote is a parameter of the fit; a short curve constrains it loosely).
-Each difference must be resolved: at least RESOLVED_SIGMAS standard errors above zero (the reading's error from the
+Each difference must be resolved: at least 2 standard errors (RESOLVED_SIGMAS) above zero (the reading's error from the
 paired beds, the asymptote's from the two fits), since a difference within the seed-to-seed scatter says nothing
 about the drops. With one run per method (full mode) the reading's difference is only required to be positive.
 Caveat: over very many taps the reversible steady state of vibrated beds is denser at *lower* intensity (Nowak et al.

@@ -4,17 +4,18 @@ Measured: the exact bulk packing fraction (away from the wall, floor and surface
 the packing RCP refers to), read with the bed at rest.
 
 The approach to RCP is checked on a bed that has a bulk: scenarios/rcp_tapped_wide_scaled.yaml, equal spheres at
-D/d = 16 tapped 150 times with the scaled 3 mm drop. Its largest reading must stay at or below 0.65 (a random packing
-of equal spheres cannot be denser without crystallising), the bed must compact, and the asymptote of the stretched
-exponential fitted to its curve must lie in 0.63-0.65.
+D/d = 16 tapped 150 times with the scaled 3 mm drop, whose interior holds about 600 grains. Its largest reading must
+stay at or below 0.65 (a random packing of equal spheres cannot be denser without crystallising), the bed must
+compact, and the asymptote of the stretched exponential fitted to its curve must lie in 0.63-0.65.
 
-The pharmacopoeia's beds are narrower (D/d = 8; tap_runs.curve_ensembles: 8 beds per method, 40 taps, their mean
-curve) and the paper's 4 mm cases 3 and 4 are tapped 4 times: for them only the bound and the compaction are
-checked. A cylinder's wall orders the grains next to it in shells (vtap_validate.radial: the radial profile after
-the last tap), and in a D/d = 8 bed the interior 2 d off the wall lies within them: the same 150-tap program on the
-USP cylinder is shown beside the wide bed (not checked), its interior packing past 0.65, and the radial profiles of
-both beds are plotted, so the page shows where the narrow bed's extra density sits. The 40-tap curves' fitted
-asymptotes are listed, not checked: that program stops far short of its plateau.
+The pharmacopoeia's beds are narrower (D/d = 8): their interior holds about 75 grains, so one bed's reading is a
+sample that scatters by about +/- 0.01 from bed to bed and tap to tap (single readings pass 0.65 at times), and it
+lies within the few diameters next to the wall that the wall orders into shells (Mueller 1992). For them (the mean
+curve of tap_runs.curve_ensembles: 8 beds per method, 40 taps) and for the paper's 4 mm cases 3 and 4 (4 taps)
+only the bound and the compaction are checked; the table gives the largest reading of any single bed beside the
+mean's. The same 150-tap program on the USP cylinder is shown beside the wide bed (not checked), and the radial
+packing profiles of both after the last tap are plotted (vtap_validate.radial). The 40-tap curves' fitted
+asymptotes are listed, not checked: that program stops short of its plateau.
 
 One extra curve, shown but not checked: the scaled 3 mm drop with glass beads' friction (the wall-effect scenario's
 0.092, grains and wall) instead of 0.5, on the USP cylinder. Whether a bed above 0.65 crystallised is read from the
@@ -125,7 +126,7 @@ def run(ctx: Context) -> Outcome:
                                         float(phi[-1] - phi[0]), compacts)]
         rows.append(_row(label, n, phi, phi, fit_law("stretched_exp", n, phi)))
         ax.plot(n, phi, "o-", ms=3, lw=1, label=label)
-    probe_label, (n, phi), order, base_phi, base_order, mu, mu_glass = friction_probe(ctx)
+    probe_label, (n, phi), order, base_phi, base_order, mu, mu_glass, probe_radial, base_radial = friction_probe(ctx)
     rows.append(_row(f"{probe_label} (not checked)", n, phi, phi, fit_law("stretched_exp", n, phi)))
     ax.plot(n, phi, "s--", ms=3, lw=1, mfc="none", color="0.3", label=f"{probe_label} (not checked)")
     near, far = (_shells(wide["end_radial_packing"], side) for side in (True, False))
@@ -136,11 +137,12 @@ def run(ctx: Context) -> Outcome:
         f"bed's (all within {LAYERED_ZONE_D:g} d of the wall) {_shells(narrow['end_radial_packing'], True)}")
     crystals = order["crystal_like_fraction"] >= CRYSTAL_LIKE_FRACTION
     where = ("not above 0.65" if phi.max() <= corr.RCP_HIGH else
-             "above 0.65, and crystallised" if crystals else
-             "above 0.65, yet not crystallised: with little friction the wall's shells pack closer")
-    outcome.notes.append(f"friction of the 3 mm drop's bed: {mu:g} -> {mu_glass:g} (glass beads, grains and wall) "
-                         f"moves the last bulk reading after 40 taps from {base_phi[-1]:.4f} to {phi[-1]:.4f}, the "
-                         f"largest to {phi.max():.4f}: {where}")
+             "above 0.65, and crystallised" if crystals else "above 0.65, yet not crystallised")
+    outcome.notes.append(f"friction of the 3 mm drop's bed on the USP cylinder: {mu:g} -> {mu_glass:g} (glass beads, "
+                         f"grains and wall) moves the last bulk reading after 40 taps from {base_phi[-1]:.4f} to "
+                         f"{phi[-1]:.4f}, the largest to {phi.max():.4f}: {where}; its annuli more than 1 d from the "
+                         f"wall read {_shells(probe_radial, True)} after the last tap (friction {mu:g}: "
+                         f"{_shells(base_radial, True)})")
     outcome.notes.append(
         f"bond order of the interior after the last tap ({structure.__name__}: q6 neighbours within "
         f"{structure.NEIGHBOUR_CUTOFF_D:g} d, crystal-like with >= {structure.MIN_SOLID_BONDS} aligned bonds, ten "
@@ -177,18 +179,21 @@ def _radial_plot(ctx: Context, runs):
 
 def friction_probe(ctx: Context):
     """(label, rested bulk curve (n, phi) and end structure of the scaled 3 mm drop with glass beads' friction on
-    grains and wall (one material), the same of that bed with its own friction, that friction, glass beads')."""
+    grains and wall (one material), the same of that bed with its own friction, that friction, glass beads', the
+    radial profiles of both after the last tap)."""
     base = curve_variant(ctx.scenario(FRICTION_PROBE_BASE))
     glass = ctx.scenario(GLASS_SCENARIO)
     mu_glass = glass.materials[glass.fill.material].friction
     if base.container.material != base.fill.material:
         raise ValueError(f"{FRICTION_PROBE_BASE}: the probe expects grains and wall of one material")
     probe = variant(base, f"{base.name}_mu{mu_glass:g}", {f"materials.{base.fill.material}.friction": mu_glass})
-    runs = [require_ok(ctx.cache.run(s, require=("end_structure",))) for s in (probe, base)]  # quick: base cached
+    runs = ctx.cache.run_many((probe, base), require=("end_structure", "end_radial_packing"))  # quick: base cached
+    runs = [require_ok(r) for r in runs]
     (n, phi), (_, base_phi) = (rested_curve(r, "bulk_packing_fraction") for r in runs)
     label = f"3 mm drop, scaled, friction {mu_glass:g} (glass beads)"
     return (label, (n, phi), runs[0]["end_structure"], base_phi, runs[1]["end_structure"],
-            base.materials[base.fill.material].friction, mu_glass)
+            base.materials[base.fill.material].friction, mu_glass, runs[0]["end_radial_packing"],
+            runs[1]["end_radial_packing"])
 
 
 CHECK = Check("random_close_packing", "Tapped equal spheres approach RCP (0.63-0.65), never above", (QUICK, FULL), run,
