@@ -319,3 +319,32 @@ def test_the_rcp_check_taps_a_wide_bed_and_the_same_program_on_the_usp_cylinder(
     # both beds about 8 diameters deep: the counts scale with the cross-section
     widening = wide.container.diameter_m / usp.container.diameter_m
     assert wide.fill.count / narrow.fill.count == pytest.approx(widening ** 2)
+
+
+def test_the_blend_check_compares_the_blends_it_got_in_one_batch(tmp_path):
+    # The blends' runs take ~50 min each here: the check's logic is tested on records it is handed (a stand-in
+    # for the cache's run_many, one call for all four so that --jobs runs them side by side); a run the engine
+    # stopped has no figure and its comparisons fail.
+    from vtap_validate.checks import blends
+    from vtap_validate.registry import QUICK, Context
+
+    tapped = {"blend_monomodal": 0.62, "blend_58_28_14_narrow": 0.70, "blend_70_20_10_narrow": 0.72,
+              "blend_70_20_10_broad": 0.73}
+
+    class Batch:
+        calls = []
+
+        def run_many(self, scenarios, require=()):
+            self.calls.append([s.name for s in scenarios])
+            return [{"error": "BlowUpError: overlap"} if s.name == "blend_70_20_10_broad" else
+                    {"pour": {"particle_count": 100, "bulk_packing_fraction": 0.6},
+                     "taps": {"bulk_packing_fraction": [0.6, tapped[s.name]]}} for s in scenarios]
+
+    ctx = Context(mode=QUICK, cache=Batch(), scenarios_dir=REPO / "scenarios", out_dir=tmp_path)
+    outcome = blends.run(ctx)
+    assert Batch.calls == [[name for name, _ in blends.BLENDS]]
+    by_name = {c.quantity: c for c in outcome.comparisons}
+    assert by_name["tapped packing, 70:20:10 minus 58:28:14"].measured == pytest.approx(0.02)
+    assert by_name["tapped packing, 58:28:14 minus monomodal"].passed
+    assert not by_name["tapped packing, broad minus narrow 70:20:10"].passed  # the broad blend's run failed
+    assert any("FAILED: BlowUpError" in cell for row in outcome.tables[0][2] for cell in row)

@@ -26,8 +26,8 @@ def run(ctx: Context) -> Outcome:
     outcome = Outcome()
     phi = {}
     rows = []
-    for name, label in BLENDS:
-        rec = ctx.cache.run(ctx.scenario(name))
+    records = ctx.cache.run_many([ctx.scenario(name) for name, _ in BLENDS])  # side by side with --jobs
+    for (name, label), rec in zip(BLENDS, records, strict=True):
         if run_error(rec):  # a blend the engine stopped: no figure (its comparisons fail), the reason in the table
             phi[name] = math.nan
             rows.append((label, name, "", "FAILED: " + run_error(rec).split(";")[0], "n/a"))

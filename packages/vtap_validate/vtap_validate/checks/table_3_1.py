@@ -50,10 +50,11 @@ def run(ctx: Context) -> Outcome:
     outcome = Outcome()
     rows = []
     ours, theirs = [], []
-    for case in sorted(PAPER):
-        name = f"table3_1_case{case}" + ("_scaled" if ctx.mode == QUICK else "")
-        s = ctx.scenario(name)
-        rec = ctx.cache.run(s)
+    names = {case: f"table3_1_case{case}" + ("_scaled" if ctx.mode == QUICK else "") for case in sorted(PAPER)}
+    scenarios = {case: ctx.scenario(name) for case, name in names.items()}
+    records = dict(zip(scenarios, ctx.cache.run_many(list(scenarios.values())), strict=True))  # side by side
+    for case, name in names.items():
+        s, rec = scenarios[case], records[case]
         if run_error(rec):
             value = math.nan
         else:

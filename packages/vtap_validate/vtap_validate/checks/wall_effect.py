@@ -54,8 +54,13 @@ def run(ctx: Context) -> Outcome:
     outcome = Outcome()
     points = []
     variants = sweep(ctx, ctx.mode)
-    for ratio, s in variants:
-        rec = require_ok(ctx.cache.run(s))
+    # the D/d = 10 point again with the other scenarios' friction: how much the packing owes to friction
+    base = next(s for r, s in variants if r == FRICTION_PROBE_RATIO)
+    probe = variant(base, f"{base.name}_mu{FRICTION_PROBE}",
+                    {f"materials.{base.fill.material}.friction": FRICTION_PROBE})
+    *records, probe_record = ctx.cache.run_many([s for _, s in variants] + [probe])  # side by side with --jobs
+    for (ratio, _), rec in zip(variants, records, strict=True):
+        rec = require_ok(rec)
         points.append((ratio, rec["pour"]["particle_count"], rec["pour"]["bulk_packing_fraction"],
                        rec["pour"]["apparent_packing_fraction"], rec["pour"].get("core_packing_fraction", math.nan)))
     rows = []
@@ -66,17 +71,15 @@ def run(ctx: Context) -> Outcome:
         if ratio >= MIN_RATIO:
             outcome.comparisons.append(compare(f"poured packing (whole cross-section) at D/d = {ratio}", phi,
                                                band(expected, TOLERANCE, "Benyahia & O'Neill 2005")))
-    # how much the packing owes to friction: the D/d = 10 point again with the other scenarios' friction
-    ratio, s = next((r, s) for r, s in variants if r == FRICTION_PROBE_RATIO)
-    probe = variant(s, f"{s.name}_mu{FRICTION_PROBE}", {f"materials.{s.fill.material}.friction": FRICTION_PROBE})
-    rec = require_ok(ctx.cache.run(probe))
+    ratio = FRICTION_PROBE_RATIO
+    rec = require_ok(probe_record)
     phi, core = rec["pour"]["bulk_packing_fraction"], rec["pour"].get("core_packing_fraction", math.nan)
     expected = float(corr.benyahia_oneill_packing(ratio))
     rows.append((f"{ratio} (friction {FRICTION_PROBE}, not checked)", f"{rec['pour']['particle_count']}", f"{phi:.4f}",
                  f"{expected:.4f}", f"{phi - expected:+.4f}", "n/a" if math.isnan(core) else f"{core:.4f}",
                  f"{rec['pour']['apparent_packing_fraction']:.4f}"))
     base_phi = next(p[2] for p in points if p[0] == FRICTION_PROBE_RATIO)
-    friction = s.materials[s.fill.material].friction
+    friction = base.materials[base.fill.material].friction
     outcome.notes.append(f"friction at D/d = {ratio}: {friction:g} -> {FRICTION_PROBE:g} moves the whole-section "
                          f"packing from {base_phi:.4f} to {phi:.4f} (correlation {expected:.4f}): poured beds of "
                          "frictional grains are looser than the beds of glass beads the correlation was fitted to")
