@@ -11,9 +11,10 @@
 # 40 and read at rest at 18 counts spaced in log n. Why wider: the interior that RCP refers to (2 d off the wall,
 # floor and surface, the scenarios' default measurement) holds about 600 grains here against about 75 in the USP
 # beds' 32 mm (D/d = 8), whose readings are samples that scatter by about +/- 0.01 (single readings pass 0.65 at
-# times: one D/d = 8 bed tapped 400 times read 0.659 at its largest, 0.648 at the end); and a wall orders the grains
-# next to it into shells over a few diameters (Mueller 1992, Powder Technol. 72, 269), which a D/d = 8 interior
-# lies within. vtap validate shows the same program on the USP cylinder beside this bed, and the radial profiles.
+# times: a D/d = 8 bed tapped 400 times read 0.659 at its largest and 0.648 at the end with seed 43, 0.648 and
+# 0.643 with seed 44); and a wall orders the grains next to it into shells over a few diameters (Mueller 1992,
+# Powder Technol. 72, 269), which a D/d = 8 interior lies within. vtap validate shows the same program on the USP
+# cylinder beside this bed, and the radial profiles.
 #
 # Material: glass-like spheres (2500 kg/m^3, restitution 0.5, friction 0.5), Young's modulus softened to 5e6 Pa for
 # a usable time step (as scenarios/tiny.yaml).
