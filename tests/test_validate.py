@@ -246,6 +246,7 @@ def test_runs_side_by_side_give_the_records_one_at_a_time_gives(tmp_path):
     log = io.StringIO()
     side = RunCache(tmp_path / "side", threads=2, jobs=2, stream=log).run_many(scenarios)
     assert "2 runs, 2 side by side (1 thread(s) each)" in log.getvalue()  # the two threads of one run, shared
+    assert "1/2 runs of the batch done" in log.getvalue() and "2/2 runs of the batch done" in log.getvalue()
     alone = RunCache(tmp_path / "alone", jobs=1).run_many(scenarios)
 
     def figures(record):

@@ -139,10 +139,13 @@ class RunCache:
             # spawn: a forked child would inherit the parent's engine threads and locks mid-state
             context = multiprocessing.get_context("spawn")
             with concurrent.futures.ProcessPoolExecutor(max_workers=workers, mp_context=context) as pool:
-                futures = [pool.submit(_run_in_worker, s, self.worker_threads) for s in missing]
-                # each stored when done: a suite stopped later keeps them
-                for s, future in zip(missing, futures, strict=True):
-                    done[self.path_for(s).name] = self._store(s, future.result())
+                futures = {pool.submit(_run_in_worker, s, self.worker_threads): s for s in missing}
+                # each stored as it finishes: a suite stopped later keeps the finished ones
+                for k, future in enumerate(concurrent.futures.as_completed(futures), start=1):
+                    s = futures[future]
+                    record = done[self.path_for(s).name] = self._store(s, future.result())
+                    print(f"vtap validate: {k}/{len(missing)} runs of the batch done ({s.name}, "
+                          f"{record.get('wall_time_s', float('nan')):.0f} s)", file=self.stream, flush=True)
         return [done.get(self.path_for(s).name) or self.run(s, require) for s in scenarios]
 
     def _store(self, scenario: Scenario, record: Dict[str, Any]) -> Dict[str, Any]:
