@@ -22,13 +22,10 @@ REPO = pathlib.Path(__file__).resolve().parent.parent
 
 
 def long_variant(scenario, taps: int, seed: int, readings: int):
-    from vtap_validate.checks.tap_runs import curve_schedule
-    from vtap_validate.run_cache import variant
+    from vtap_validate.checks.tap_runs import curve_schedule, rested_variant
 
-    schedule = curve_schedule(taps // 2, taps, readings)
-    return variant(scenario, f"{scenario.name}_long{taps}_s{seed}", {"tap.schedule": list(schedule),
-                                                                     "tap.extension_taps": 0, "tap.max_taps": taps,
-                                                                     "seed": seed})
+    return rested_variant(scenario, f"{scenario.name}_long{taps}_s{seed}", curve_schedule(taps // 2, taps, readings),
+                          seed)
 
 
 def main() -> int:

@@ -60,9 +60,14 @@ def curve_variant(scenario, seed: Optional[int] = None):
     poured with `seed` (default the scenario's own)."""
     tap = scenario.tap
     seed = int(scenario.seed if seed is None else seed)
-    schedule = curve_schedule(tap.schedule[-1], tap.max_taps)
-    return variant(scenario, f"{scenario.name}_curve_s{seed}", {"tap.schedule": list(schedule), "tap.extension_taps": 0,
-                                                                "tap.max_taps": schedule[-1], "seed": seed})
+    return rested_variant(scenario, f"{scenario.name}_curve_s{seed}", curve_schedule(tap.schedule[-1], tap.max_taps),
+                          seed)
+
+
+def rested_variant(scenario, name: str, schedule, seed: int):
+    """The scenario under `name`, poured with `seed`, tapped to the schedule's last count and read at rest at each."""
+    return variant(scenario, name, {"tap.schedule": list(schedule), "tap.extension_taps": 0,
+                                    "tap.max_taps": schedule[-1], "seed": int(seed)})
 
 
 def ensemble_seeds(ctx: Context, base: str) -> Tuple[int, ...]:
