@@ -41,7 +41,7 @@ help:
 	@echo "make bench-scale  a 1e6-grain lattice bed stepping, a 1e7-grain triangulation build (~11 GiB)"
 	@echo "make bench-ros  the simulation node's step rate vs the bare engine's, side by side (ROS overhead)"
 	@echo "make test-all  tests including the slow ones"
-	@echo "make validate  the quick validation suite (scaled scenarios, minutes); writes docs/validation.md"
+	@echo "make validate  the quick validation suite (scaled scenarios; hours from scratch, seconds from its run cache); writes docs/validation.md"
 	@echo "make validate-full  the full-size validation (hours); writes runs/validate-full/validation.md"
 
 setup: $(STAMPS)/packages

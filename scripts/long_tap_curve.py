@@ -21,13 +21,6 @@ import numpy as np
 REPO = pathlib.Path(__file__).resolve().parent.parent
 
 
-def long_variant(scenario, taps: int, seed: int, readings: int):
-    from vtap_validate.checks.tap_runs import curve_schedule, rested_variant
-
-    return rested_variant(scenario, f"{scenario.name}_long{taps}_s{seed}", curve_schedule(taps // 2, taps, readings),
-                          seed)
-
-
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("scenarios", nargs="+", help="scenario names in scenarios/ (without .yaml)")
@@ -45,10 +38,10 @@ def main() -> int:
     import vtap_scenario
     from vtap_report.compaction_laws import fit_law
     from vtap_validate.checks import plotting
-    from vtap_validate.checks.tap_runs import rested_curve
+    from vtap_validate.checks.tap_runs import long_variant, rested_curve
     from vtap_validate.run_cache import RunCache, require_ok
 
-    plan = [(name, seed, long_variant(vtap_scenario.load_file(REPO / "scenarios" / f"{name}.yaml"), args.taps, seed,
+    plan = [(name, seed, long_variant(vtap_scenario.load_file(REPO / "scenarios" / f"{name}.yaml"), seed, args.taps,
                                       args.readings)) for name in args.scenarios for seed in args.seeds]
     cache = RunCache(pathlib.Path(args.cache), threads=args.threads, jobs=args.jobs)
     records = [require_ok(r) for r in cache.run_many([s for _, _, s in plan])]
@@ -73,11 +66,7 @@ def main() -> int:
             diff = [float(p2[n2 == c][0] - p1[n1 == c][0]) for c in common]
             print(f"\nseed {seed}: {second} minus {first}, apparent packing: "
                   + " ".join(f"{int(c)}:{d:+.4f}" for c, d in zip(common, diff, strict=True)))
-    ax.set_xscale("symlog", linthresh=1.0)
-    ax.set_xlabel("taps n")
-    ax.set_ylabel("apparent packing fraction (at rest)")
-    ax.set_title(f"Long rested tap curves ({args.taps} taps)")
-    ax.legend(fontsize=7, loc="lower right")
+    plotting.tap_axes(ax, "apparent packing fraction (at rest)", f"Long rested tap curves ({args.taps} taps)")
     print(f"\nplot: {plotting.save(fig, pathlib.Path(args.out) / 'long_tap_curve.png')}")
     return 0
 

@@ -349,3 +349,82 @@ def test_the_blend_check_compares_the_blends_it_got_in_one_batch(tmp_path):
     assert by_name["tapped packing, 58:28:14 minus monomodal"].passed
     assert not by_name["tapped packing, broad minus narrow 70:20:10"].passed  # the broad blend's run failed
     assert any("FAILED: BlowUpError" in cell for row in outcome.tables[0][2] for cell in row)
+
+
+def test_the_long_programs_are_the_same_paired_beds_tapped_ten_times_longer(tmp_path):
+    from vtap_validate.checks import tap_runs
+    from vtap_validate.registry import FULL, QUICK, Context
+
+    base = vtap_scenario.load_file(REPO / "scenarios" / "usp616_method1_scaled.yaml")
+    v = tap_runs.long_variant(base, 45)
+    assert v.name == "usp616_method1_scaled_long400_s45" and v.seed == 45 and v.tap.max_taps == 400
+    assert v.tap.schedule == tap_runs.curve_schedule(200, 400, 24) and v.tap.schedule[-1] == 400
+    assert (v.fill, v.psd, v.container, v.tap.amplitude_m) == (base.fill, base.psd, base.container,
+                                                                base.tap.amplitude_m)
+
+    class Batch:
+        calls = []
+
+        def run_many(self, scenarios, require=()):
+            self.calls.append([s.name for s in scenarios])
+            return [_record(s.seed, [0.5, 0.6 if "method1" in s.name else 0.55]) for s in scenarios]
+
+    ctx = Context(mode=QUICK, cache=Batch(), scenarios_dir=REPO / "scenarios", out_dir=tmp_path)
+    ensembles = tap_runs.long_ensembles(ctx)
+    seeds = tuple(range(43, 43 + tap_runs.LONG_ENSEMBLE_SIZE))
+    # one batch, the slower 14 mm runs first; each record lands in its own method's ensemble, in seed order
+    assert Batch.calls == [[f"usp616_method1_scaled_long400_s{s}" for s in seeds]
+                           + [f"usp616_method2_scaled_long400_s{s}" for s in seeds]]
+    assert [e.seeds for e in ensembles.values()] == [seeds, seeds]
+    assert ensembles["usp616_method1"].mean_curve()[1][-1] == pytest.approx(0.6)
+    assert ensembles["usp616_method2"].mean_curve()[1][-1] == pytest.approx(0.55)
+    assert [r["pour"]["seed"] for r in ensembles["usp616_method2"].records] == list(seeds)
+    Batch.calls = []
+    full = tap_runs.long_ensembles(Context(mode=FULL, cache=Batch(), scenarios_dir=REPO / "scenarios",
+                                           out_dir=tmp_path))
+    # the full-size scenarios' own 1250-tap programs, each with its own seed (the cylinders differ: no pairs)
+    assert Batch.calls == [["usp616_method1_curve_s42", "usp616_method2_curve_s41"]]
+    assert [e.seeds for e in full.values()] == [(41,), (42,)]
+
+
+def _law_record(name: str, seed: int, schedule, late_shift: float) -> dict:
+    # a stretched-exponential curve read at the schedule's counts; its late readings shifted by late_shift
+    import numpy as np
+
+    n = np.array([0] + list(schedule), dtype=float)
+    phi = 0.64 - 0.09 * np.exp(-(n / 30.0) ** 0.7) + 0.0005 * (seed % 3)
+    phi = phi + np.where(n >= n.max() / 2, late_shift, 0.0)
+    return {"scenario": name, "pour": {"seed": seed}, "report": {"reading_taps": [int(k) for k in n[1:]]},
+            "taps": {"tap_index": n.tolist(), "packing_fraction": phi.tolist()}}
+
+
+@pytest.mark.parametrize("late_shift, rises", [(0.004, True), (-0.004, False)])
+def test_the_compaction_check_compares_the_late_readings_of_the_long_programs(tmp_path, late_shift, rises):
+    # The check on records it is handed: both drops follow the same stretched exponential over the scaled
+    # program; over the long program the 14 mm beds' readings from half the program on are shifted by late_shift
+    # (with a seed-to-seed jitter of 0.001): resolved up or down, the late-program comparison alone follows it.
+    from vtap_validate.checks import compaction_law
+    from vtap_validate.registry import QUICK, Context
+
+    class Batch:
+        def run_many(self, scenarios, require=()):
+            out = []
+            for s in scenarios:
+                shift = 0.0
+                if "long" in s.name and "method1" in s.name:
+                    shift = late_shift + 0.001 * ((s.seed % 2) - 0.5)
+                out.append(_law_record(s.name, s.seed, s.tap.schedule, shift))
+            return out
+
+    ctx = Context(mode=QUICK, cache=Batch(), scenarios_dir=REPO / "scenarios", out_dir=tmp_path)
+    outcome = compaction_law.run(ctx)
+    late, = [c for c in outcome.comparisons if c.quantity.startswith("packing late in a 400-tap program")]
+    assert late.passed == rises and "(rested readings at 238, 308, 400 taps)" in late.quantity
+    # pair differences late_shift +/- 0.0005 over 6 seeds: standard error 0.0005 / sqrt(5)
+    assert late.measured == pytest.approx(late_shift / (0.0005 / math.sqrt(5)), rel=1e-6)
+    # the scaled programs: the same law for both drops, R^2 ~ 1
+    r2 = [c for c in outcome.comparisons if "R^2 of the best compaction law" in c.quantity]
+    assert [c.passed for c in r2] == [True, True] and all(c.measured > 0.999 for c in r2)
+    assert any(c.quantity.startswith("apparent packing after 40 taps") for c in outcome.comparisons)
+    assert (tmp_path / "compaction_law_long.png").stat().st_size > 0
+    assert any(t[0].startswith("Compaction-law fits to the mean of the long programs") for t in outcome.tables)

@@ -1,4 +1,4 @@
-"""The tap curve follows a compaction law, and the asymptotic density rises with the tap intensity.
+"""The tap curve follows a compaction law, and the packing late in a long program rises with the tap intensity.
 
 Both laws of vtap_report.compaction_laws (inverse-logarithmic, Knight et al. 1995; stretched exponential, Philippe &
 Bideau 2002) are fitted to the apparent packing fraction (what the graduated cylinder shows) of each method's rested tap
@@ -7,14 +7,18 @@ in log n; the readings at the end of each tap's cycle catch the scaled beds stil
 over the method's ensemble of beds (tap_runs.curve_ensembles: 8 seeds in quick mode, as Knight et al. averaged
 repeated runs); the better law must reach R^2 >= 0.95 (the issue's threshold) on that mean curve.
 
-The stronger drop must compact further: the 14 mm drop's packing read after the same number of taps (the longest count
-both programs reached) must exceed the 3 mm drop's, and so must the asymptote (rho_inf of the stretched exponential
-fitted to the mean curves, the law whose asymptote is a parameter of the fit; a short curve constrains it loosely).
-Each difference must be resolved: at least 2 standard errors (RESOLVED_SIGMAS) above zero (the reading's error from the
-paired beds, the asymptote's from the two fits), since a difference within the seed-to-seed scatter says nothing
-about the drops. With one run per method (full mode) the reading's difference is only required to be positive.
+The stronger drop must compact further, twice: the 14 mm drop's packing read after the same number of taps of the
+pharmacopoeia's (scaled) program, the longest count both programs reached, must exceed the 3 mm drop's; and so must
+the packing late in a long program, which stands in for the asymptotic density: the mean of each bed's rested
+readings in the second half of a long program (tap_runs.long_ensembles: 400 taps, 6 paired beds in quick mode; the
+pharmacopoeia's 1250 in full mode), since the scaled 40-tap curves are far from a plateau and their fitted rho_inf
+is an extrapolation (listed in the notes, not checked). Each difference must be resolved: at least 2 standard errors
+(RESOLVED_SIGMAS) above zero, the error from the paired beds, since a difference within the seed-to-seed scatter says
+nothing about the drops. With one run per method (full mode) a difference is only required to be positive.
 Caveat: over very many taps the reversible steady state of vibrated beds is denser at *lower* intensity (Nowak et al.
-1998); within a pharmacopoeia-length program the stronger drop compacts further, which is what is checked.
+1998); within a pharmacopoeia-length program the stronger drop is expected to compact further, which is what is
+checked. The compaction laws fitted to the long mean curves are listed, not checked (a curve that rises and falls
+back, as the reversible branch would have it, is no compaction law).
 """
 from __future__ import annotations
 
@@ -25,7 +29,8 @@ import numpy as np
 from vtap_report.compaction_laws import fit_all, fit_law
 from vtap_validate import correlations as corr
 from vtap_validate.checks import plotting
-from vtap_validate.checks.tap_runs import curve, curve_ensembles, paired, paired_difference, r_squared
+from vtap_validate.checks.tap_runs import (Ensemble, curve, curve_ensembles, long_ensembles, paired, paired_difference,
+                                           r_squared)
 from vtap_validate.comparison import at_least, compare
 from vtap_validate.registry import FULL, QUICK, Check, Context, Outcome
 
@@ -103,21 +108,67 @@ def run(ctx: Context) -> Outcome:
     se_fit = {b: fits_of[b]["stretched_exp"] for b in ensembles}
     if all(f.ok for f in se_fit.values()):
         lo_f, hi_f = se_fit["usp616_method2"], se_fit["usp616_method1"]
-        a_diff = hi_f.values["rho_inf"] - lo_f.values["rho_inf"]
-        a_se = math.hypot(hi_f.errors["rho_inf"], lo_f.errors["rho_inf"])
-        a_note = f"rho_inf = {hi_f.values['rho_inf']:.4f} (14 mm) vs {lo_f.values['rho_inf']:.4f} (3 mm), fits' 1σ"
-    else:
-        a_diff, a_se, a_note = math.nan, math.nan, "the stretched exponential did not fit both mean curves"
-    outcome.comparisons.append(_rise("asymptotic packing, 14 mm minus 3 mm drop (stretched exp. rho_inf)", a_diff,
-                                     a_se, a_note))
-    ax.set_xscale("symlog", linthresh=1.0)
-    ax.set_xlabel("taps n")
-    ax.set_ylabel("apparent packing fraction")
-    ax.set_title(f"Tap curves and compaction laws ({ctx.mode})")
-    ax.legend(fontsize=7, loc="lower right")
+        outcome.notes.append(f"stretched-exp. rho_inf of the {common}-tap mean curves (an extrapolation, not checked): "
+                             f"{hi_f.values['rho_inf']:.4f} +/- {hi_f.errors['rho_inf']:.4f} (14 mm) vs "
+                             f"{lo_f.values['rho_inf']:.4f} +/- {lo_f.errors['rho_inf']:.4f} (3 mm)")
+    _late_program(ctx, outcome)
+    plotting.tap_axes(ax, "apparent packing fraction", f"Tap curves and compaction laws ({ctx.mode})")
     outcome.plots.append(plotting.save(fig, ctx.out_dir / "compaction_law.png"))
     return outcome
 
 
-CHECK = Check("compaction_law", "Tap curve follows a compaction law; asymptote rises with intensity", (QUICK, FULL),
-              run, __doc__ or "")
+def late_packing(n: np.ndarray, values: np.ndarray) -> np.ndarray:
+    """Each bed's mean rested reading in the second half of its program (n >= half the last count): [bed]."""
+    late = n >= n.max() / 2.0
+    return values[:, late].mean(axis=1)
+
+
+def _late_program(ctx: Context, outcome: Outcome) -> None:
+    """The long programs: late packing 14 mm minus 3 mm (checked), their mean curves' laws (listed), a plot."""
+    ensembles = long_ensembles(ctx)
+    low, high = ensembles["usp616_method2"], ensembles["usp616_method1"]
+    (n3, each3), (n14, each14) = low.curves(), high.curves()
+    last = int(min(n3.max(), n14.max()))
+    late3, late14 = late_packing(n3[n3 <= last], each3[:, n3 <= last]), late_packing(n14[n14 <= last],
+                                                                                      each14[:, n14 <= last])
+    counts = ", ".join(str(int(c)) for c in n3[(n3 >= last / 2.0) & (n3 <= last)])
+    quantity = f"packing late in a {last}-tap program (rested readings at {counts} taps), 14 mm minus 3 mm drop"
+    if paired(low, high):
+        diff, se = paired_difference(late3, late14)
+        pairs = ", ".join(f"{s}: {b:.4f} - {a:.4f} = {b - a:+.4f}" for s, a, b in
+                          zip(low.seeds, late3, late14, strict=True))
+        note = f"{len(low.seeds)} paired beds (seed: 14 mm - 3 mm) {pairs}"
+    else:
+        diff, se = float(late14.mean() - late3.mean()), math.nan
+        note = f"{late14.mean():.4f} (14 mm, seeds {high.seeds}) vs {late3.mean():.4f} (3 mm, seeds {low.seeds})"
+    outcome.comparisons.append(_rise(quantity, diff, se, note))
+    rows = []
+    fig, ax = plotting.figure()
+    for ens, colour in ((low, "tab:blue"), (high, "tab:red")):
+        n, phi, se_n = ens.mean_curve()
+        for name, f in fit_all(n, phi).items():
+            r2 = r_squared(phi, f.predict(n)) if f.ok else math.nan
+            vals = ", ".join(f"{k} = {v:.4g} ± {f.errors[k]:.2g}" for k, v in f.values.items()) if f.ok else f.message
+            rows.append((ens.label, name, "n/a" if math.isnan(r2) else f"{r2:.4f}", vals))
+        _plot_ensemble(ax, ens, colour)
+        peak = int(np.argmax(phi))
+        outcome.notes.append(f"{ens.label}, {int(n.max())}-tap program, mean of {len(ens.seeds)} beds: "
+                             f"{phi[0]:.4f} poured, largest {phi[peak]:.4f} at {int(n[peak])} taps, {phi[-1]:.4f} at "
+                             f"{int(n[-1])}")
+    outcome.tables.append(("Compaction-law fits to the mean of the long programs (listed, not checked)",
+                           ("run", "law", "R^2", "parameters ± 1σ"), rows))
+    ax.axvspan(last / 2.0, last, color="0.9", zorder=0, label="late readings (checked)")
+    plotting.tap_axes(ax, "apparent packing fraction (at rest)", f"Long tap programs, paired beds ({ctx.mode})")
+    outcome.plots.append(plotting.save(fig, ctx.out_dir / "compaction_law_long.png"))
+
+
+def _plot_ensemble(ax, ens: Ensemble, colour: str) -> None:
+    n, phi, se = ens.mean_curve()
+    for row in ens.curves()[1]:
+        ax.plot(n, row, "-", lw=0.5, color=colour, alpha=0.35)
+    ax.errorbar(n, phi, yerr=None if np.isnan(se).all() else se, fmt="o-", ms=3, lw=1, color=colour, capsize=2,
+                label=f"{ens.label}: mean of {len(ens.seeds)} beds ± 1 s.e.")
+
+
+CHECK = Check("compaction_law", "Tap curve follows a compaction law; late-program packing rises with intensity",
+              (QUICK, FULL), run, __doc__ or "")

@@ -14,6 +14,15 @@ def figure(width_in: float = 6.4, height_in: float = 4.2):
     return fig, ax
 
 
+def tap_axes(ax, ylabel: str, title: str, legend_size: float = 7) -> None:
+    """Axes of a tap curve: taps on a log scale that still shows the poured bed at n = 0."""
+    ax.set_xscale("symlog", linthresh=1.0)
+    ax.set_xlabel("taps n")
+    ax.set_ylabel(ylabel)
+    ax.set_title(title)
+    ax.legend(fontsize=legend_size, loc="lower right")
+
+
 def save(fig, path: pathlib.Path) -> pathlib.Path:
     import matplotlib.pyplot as plt
 

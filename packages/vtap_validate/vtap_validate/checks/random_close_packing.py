@@ -153,11 +153,8 @@ def run(ctx: Context) -> Outcome:
                            ("run", "taps", "poured", "last", "largest", "largest of one bed",
                             "asymptote (stretched exp.)"), rows))
     outcome.notes.append(corr.RCP_SOURCE)
-    ax.set_xscale("symlog", linthresh=1.0)
-    ax.set_xlabel("taps n")
-    ax.set_ylabel("bulk packing fraction (interior)")
-    ax.set_title(f"Tapped equal spheres vs random close packing ({ctx.mode})")
-    ax.legend(fontsize=6, loc="lower right")
+    plotting.tap_axes(ax, "bulk packing fraction (interior)",
+                      f"Tapped equal spheres vs random close packing ({ctx.mode})", legend_size=6)
     outcome.plots.append(plotting.save(fig, ctx.out_dir / "random_close_packing.png"))
     outcome.plots.append(_radial_plot(ctx, ((wide_label, wide), (narrow_label, narrow))))
     return outcome

@@ -15,6 +15,12 @@ seeds ensemble_seeds(): the same seeds for both methods, so that each seed gives
 poured bed (the scaled programs pour the same recipe into the same cylinder), and a difference between the drops is
 measured pair by pair with its standard error. Full mode runs each full-size scenario's own seed (the two methods'
 cylinders differ: no pairs; hours per run).
+
+The scaled programs stop at 40 taps, far short of a plateau (one 3 mm bed's apparent packing rose from 0.5605 at 38
+taps to 0.5891 at 400). How the drops compare late in a long program is therefore measured on long_ensembles: the
+same paired beds tapped LONG_TAPS times, read at rest at LONG_READINGS counts spaced in log n, LONG_ENSEMBLE_SIZE
+seeds (about 9 min per 3 mm run and 25-30 min per 14 mm run on one thread here). Full mode's programs are the
+pharmacopoeia's own (1250 taps): there the long ensemble is the curve ensemble.
 """
 from __future__ import annotations
 
@@ -29,6 +35,9 @@ from vtap_validate.run_cache import require_ok, variant
 CURVE_READINGS = 16  # rested readings of a curve besides the poured one: enough for a 4-parameter law
 # beds per method in quick mode: 8 pairs (~18 min on two cores) resolve a difference of ~0.0025 in apparent packing
 ENSEMBLE_SIZE = 8
+LONG_TAPS = 400  # ten times the scaled program: the 3 mm beds gain ~0.03 past their 40-tap readings
+LONG_READINGS = 24
+LONG_ENSEMBLE_SIZE = 6  # ~2.5 h of two cores for the 12 runs
 
 METHODS = (("usp616_method2", "3 mm drop (USP method 2)"), ("usp616_method1", "14 mm drop (USP method 1)"))
 
@@ -70,13 +79,19 @@ def rested_variant(scenario, name: str, schedule, seed: int):
                                     "tap.max_taps": schedule[-1], "seed": int(seed)})
 
 
-def ensemble_seeds(ctx: Context, base: str) -> Tuple[int, ...]:
-    """The seeds of a method's curve ensemble: in quick mode ENSEMBLE_SIZE seeds from the 3 mm scenario's own, the
-    same for both methods (pairs); in full mode the scenario's own seed."""
+def long_variant(scenario, seed: int, taps: int = LONG_TAPS, readings: int = LONG_READINGS):
+    """The scenario tapped `taps` times, poured with `seed`, read at rest at `readings` counts spaced in log n."""
+    return rested_variant(scenario, f"{scenario.name}_long{taps}_s{seed}", curve_schedule(taps // 2, taps, readings),
+                          seed)
+
+
+def ensemble_seeds(ctx: Context, base: str, size: int = ENSEMBLE_SIZE) -> Tuple[int, ...]:
+    """The seeds of a method's ensemble: in quick mode `size` seeds from the 3 mm scenario's own, the same for both
+    methods (pairs); in full mode the scenario's own seed."""
     if ctx.mode != QUICK:
         return (int(ctx.scenario(scenario_name(base, ctx.mode)).seed),)
     first = int(ctx.scenario(scenario_name(METHODS[0][0], ctx.mode)).seed)
-    return tuple(range(first, first + ENSEMBLE_SIZE))
+    return tuple(range(first, first + size))
 
 
 @dataclass(frozen=True)
@@ -106,12 +121,25 @@ class Ensemble:
 
 def curve_ensembles(ctx: Context) -> Dict[str, Ensemble]:
     """{base name: Ensemble} of both methods' rested tap curves (all missing runs at once: cache.run_many)."""
-    plan = {base: (label, ensemble_seeds(ctx, base)) for base, label in METHODS}
-    scenarios = {base: [curve_variant(ctx.scenario(scenario_name(base, ctx.mode)), s) for s in seeds]
+    return _ensembles(ctx, curve_variant, ENSEMBLE_SIZE)
+
+
+def long_ensembles(ctx: Context) -> Dict[str, Ensemble]:
+    """{base name: Ensemble} of both methods' long rested curves (quick mode; full mode: curve_ensembles)."""
+    if ctx.mode != QUICK:
+        return curve_ensembles(ctx)
+    return _ensembles(ctx, long_variant, LONG_ENSEMBLE_SIZE)
+
+
+def _ensembles(ctx: Context, make_variant, size: int) -> Dict[str, Ensemble]:
+    plan = {base: (label, ensemble_seeds(ctx, base, size)) for base, label in METHODS}
+    scenarios = {base: [make_variant(ctx.scenario(scenario_name(base, ctx.mode)), s) for s in seeds]
                  for base, (_, seeds) in plan.items()}
-    records = iter(ctx.cache.run_many([s for group in scenarios.values() for s in group]))
-    return {base: Ensemble(label, seeds, tuple(require_ok(next(records)) for _ in seeds))
-            for base, (label, seeds) in plan.items()}
+    # the 14 mm runs take 2-3x longer than the 3 mm ones: submitted first, side by side runs end about together
+    order = list(reversed(plan))
+    records = iter(ctx.cache.run_many([s for base in order for s in scenarios[base]]))
+    by_base = {base: tuple(require_ok(next(records)) for _ in scenarios[base]) for base in order}
+    return {base: Ensemble(label, seeds, by_base[base]) for base, (label, seeds) in plan.items()}
 
 
 def paired(a: Ensemble, b: Ensemble) -> bool:
