@@ -178,6 +178,18 @@ def test_tiny_hourglass_discharges_through_the_vtap_command(tmp_path):
     assert (tmp_path / "out" / "runs.csv").read_text().count("tiny_hourglass") == 1
 
 
+@pytest.mark.parametrize("flag, value, allowed", [("--seeds", "0", "--seeds = 0: allowed an integer >= 1"),
+                                                   ("--jobs", "0", "--jobs = 0: allowed an integer >= 1"),
+                                                   ("--threads", "-1", "--threads = -1: allowed an integer >= 0")])
+def test_vtap_hourglass_refuses_bad_counts(tmp_path, capsys, flag, value, allowed):
+    from vtap_bringup.cli import main
+
+    scenario = tmp_path / "tiny_hourglass.yaml"
+    scenario.write_text(TINY)
+    assert main(["hourglass", str(scenario), "-o", str(tmp_path / "out"), flag, value]) == 2
+    assert allowed in capsys.readouterr().err and not (tmp_path / "out").exists()
+
+
 def test_tiny_orifice_clogs():
     """D0/d = 2.25: three grains bridge the orifice at once; detected as a lasting clog with the grains above."""
     s = load_hourglass(tiny(**{"orifice_diameter_m: 0.032": "orifice_diameter_m: 0.009",
@@ -202,6 +214,43 @@ def test_same_seed_same_discharge():
     assert a.records["net_count"][-1] > 0
     c = run_hourglass(load_hourglass(text.replace("seed: 2", "seed: 3")), threads=0)
     assert not np.array_equal(a.records["net_mass_kg"], c.records["net_mass_kg"][: a.records["net_mass_kg"].size])
+
+
+def test_a_series_runs_side_by_side_and_a_stopped_one_resumes(tmp_path, capfd):
+    """run_series with jobs = 2 gives the summaries of the same runs one after the other; with resume a series keeps
+    its complete runs and runs again only the missing one, not a run left half-written (.partial) nor a run
+    directory of another scenario."""
+    import shutil
+
+    from vtap_hourglass.series import collect_run_summaries, finished_run, run_series, series_plan
+
+    s = load_hourglass(tiny(**{"count: 300": "count: 120", "duration_s: 1.0": "duration_s: 0.06"}))
+
+    def figures(entries):
+        return [{k: v for k, v in e.items() if k not in ("wall_time_s", "files")} for e in entries]
+
+    alone = run_series(s, seeds=2, out_dir=tmp_path / "alone", threads=1)
+    side = run_series(s, seeds=2, out_dir=tmp_path / "side", threads=2, jobs=2)
+    err = capfd.readouterr().err
+    assert "2 runs, 2 side by side (1 thread(s) each)" in err and "2/2 runs done" in err
+    assert "run 1/2 tiny_hourglass seed 2: fill" in err  # the workers' status lines
+    assert figures(side) == figures(alone) and [e["seed"] for e in side] == [2, 3]
+    assert figures(collect_run_summaries(tmp_path / "side")) == figures(side)  # read back from the files
+    (first, first_dir), (second, second_dir) = series_plan(s, 2, tmp_path / "side")
+    assert first_dir == tmp_path / "side" / "tiny_hourglass" / "seed_2" and finished_run(first, first_dir)
+    assert finished_run(second, first_dir) is None  # another seed's directory is not this run's
+    # run 2 stopped while writing: its files sit in seed_3.partial, and are not a finished run
+    shutil.move(second_dir, second_dir.with_name("seed_3.partial"))
+    assert [e["seed"] for e in collect_run_summaries(tmp_path / "side")] == [2]
+    kept = (first_dir / "summary.yaml").stat().st_mtime_ns
+    resumed = run_series(s, seeds=2, out_dir=tmp_path / "side", threads=1, jobs=2, resume=True)
+    err = capfd.readouterr().err
+    assert "1/2 runs of tiny_hourglass already in" in err and "1/1 runs done" not in err  # one left: run here
+    assert figures(resumed) == figures(alone)
+    assert (first_dir / "summary.yaml").stat().st_mtime_ns == kept  # not run again
+    assert (second_dir / "summary.yaml").is_file() and not second_dir.with_name("seed_3.partial").exists()
+    with pytest.raises(ValueError, match="jobs = 0"):
+        run_series(s, jobs=0, out_dir=tmp_path / "x")
 
 
 def test_turning_the_glass_reverses_the_flow():

@@ -27,12 +27,16 @@ def write_yaml(path: Path, data: Any) -> None:
     path.write_text(yaml.safe_dump(_plain(data), sort_keys=False, width=110), encoding="utf-8")
 
 
+# a run directory's files: key -> file name
+RUN_FILES = {"records": "records.csv", "flow_rate": "flow_rate.csv", "plot": "flow.png", "summary": "summary.yaml",
+             "scenario": "scenario.yaml"}
+
+
 def write_run(run: HourglassRun, out_dir: Path) -> Dict[str, Path]:
     """Write the run's files into out_dir (created); returns name -> path."""
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
-    paths = {"records": out_dir / "records.csv", "flow_rate": out_dir / "flow_rate.csv",
-             "plot": out_dir / "flow.png", "summary": out_dir / "summary.yaml", "scenario": out_dir / "scenario.yaml"}
+    paths = {key: out_dir / name for key, name in RUN_FILES.items()}
     rec = run.records
     with paths["records"].open("w", newline="") as f:
         w = csv.writer(f)

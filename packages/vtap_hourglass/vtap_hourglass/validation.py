@@ -4,8 +4,9 @@ Quick mode runs the scaled series (scenarios/hourglass/orifice_sweep.yaml, one s
 1-2 hours on 2 shared cores), full mode the bigger sweep (orifice_sweep_full.yaml) and 10 seeds of clogging. Each
 series runs once per scenario content and engine version: its runs are kept under <run cache>/hourglass/<scenario>-
 <hash of the scenario's normal form, engine version and seeds>/ and analysed again from their files afterwards (as
-`vtap hourglass --reanalyse` does), so a second `vtap validate` takes seconds. The checks themselves are
-vtap_hourglass.checks (Beverloo C and k, steady flow, clogging).
+`vtap hourglass --reanalyse` does), so a second `vtap validate` takes seconds. With --jobs the runs go side by side;
+a series stopped part way keeps its finished runs and the next `vtap validate` runs only the others (run_series with
+resume). The checks themselves are vtap_hourglass.checks (Beverloo C and k, steady flow, clogging).
 """
 from __future__ import annotations
 
@@ -32,7 +33,7 @@ def series_directory(cache_directory: Path, name: str, scenario, seeds: int) -> 
 
 def _series(ctx: Context, which: str) -> List[Dict]:
     """The run summaries of one series, simulated once per scenario content and engine version."""
-    from vtap_hourglass.series import collect_run_summaries, run_series
+    from vtap_hourglass.series import StatusLines, collect_run_summaries, run_series
     from vtap_scenario import load_hourglass
 
     name, seeds = SERIES[ctx.mode][which]
@@ -43,7 +44,9 @@ def _series(ctx: Context, which: str) -> List[Dict]:
         return done
     print(f"  hourglass: running {name} ({len(scenario.sweep_points())} orifices x {seeds} seed(s)) into {out}",
           flush=True)
-    return run_series(scenario, seeds=seeds, out_dir=out, threads=ctx.cache.threads)
+    # resumed: a series stopped part way keeps its finished runs (each run's directory is complete or absent)
+    return run_series(scenario, seeds=seeds, out_dir=out, threads=ctx.cache.threads, jobs=ctx.cache.jobs,
+                      resume=ctx.cache.reuse, progress=StatusLines(prefix="vtap validate: hourglass"))
 
 
 def _comparison(result: checks.CheckResult, low: float, high: float):

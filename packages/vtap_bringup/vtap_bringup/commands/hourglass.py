@@ -1,7 +1,8 @@
-"""`vtap hourglass <scenario.yaml> [-o DIR] [--seeds N]`: fill, open and watch an hourglass (no ROS: the engine is
-driven directly by vtap_hourglass). Per run: records.csv, flow_rate.csv, flow.png, summary.yaml; for the series:
-runs.csv, clogging.csv (probability over seeds with its 95 % Wilson interval) and, with an orifice sweep, the
-Beverloo fit, the steadiness and the clogging checks (checks.yaml + PNGs). See docs/hourglass.md.
+"""`vtap hourglass <scenario.yaml> [-o DIR] [--seeds N] [--jobs J] [--resume]`: fill, open and watch an hourglass
+(no ROS: the engine is driven directly by vtap_hourglass). Per run: records.csv, flow_rate.csv, flow.png,
+summary.yaml; for the series: runs.csv, clogging.csv (probability over seeds with its 95 % Wilson interval) and,
+with an orifice sweep, the Beverloo fit, the steadiness and the clogging checks (checks.yaml + PNGs). See
+docs/hourglass.md.
 """
 from __future__ import annotations
 
@@ -18,7 +19,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("-o", "--output", default=None, help="output directory (default: hourglass-<scenario name>)")
     parser.add_argument("--seeds", type=int, default=1,
                         help="runs per orifice with seeds seed, seed+1, ... (clogging probability over seeds)")
-    parser.add_argument("--threads", type=int, default=0, help="engine threads (0 = all cores; results identical)")
+    parser.add_argument("--threads", type=int, default=0,
+                        help="engine threads (0 = all cores; results identical), shared by --jobs")
+    parser.add_argument("--jobs", type=int, default=1,
+                        help="runs side by side in worker processes (default 1; status lines instead of a bar)")
+    parser.add_argument("--resume", action="store_true",
+                        help="keep the runs of this scenario already complete in the output directory (a series "
+                             "that was stopped) and run only the others")
     parser.add_argument("--quiet", action="store_true", help="no progress output")
     parser.add_argument("--reanalyse", action="store_true",
                         help="simulate nothing: analyse the runs already in the output directory (their "
@@ -36,6 +43,12 @@ def run(args: argparse.Namespace) -> int:
     if args.seeds < 1:
         print(f"vtap hourglass: --seeds = {args.seeds}: allowed an integer >= 1", file=sys.stderr)
         return 2
+    if args.jobs < 1:
+        print(f"vtap hourglass: --jobs = {args.jobs}: allowed an integer >= 1", file=sys.stderr)
+        return 2
+    if args.threads < 0:
+        print(f"vtap hourglass: --threads = {args.threads}: allowed an integer >= 0 (0 = all cores)", file=sys.stderr)
+        return 2
     try:
         scenario = load_hourglass(args.scenario)
     except FieldError as exc:
@@ -44,8 +57,9 @@ def run(args: argparse.Namespace) -> int:
     out = Path(args.output) if args.output else Path(f"hourglass-{scenario.name}")
     points = scenario.sweep_points()
     total_runs = len(points) * args.seeds
-    bar = StatusProgress(total_runs, disable=args.quiet, unit="run", desc="hourglass", prefix="vtap hourglass",
-                         label="run ")
+    # workers' status lines and a bar in the parent would overwrite each other: with --jobs the bar stays off
+    bar = StatusProgress(total_runs, disable=args.quiet or args.jobs > 1, unit="run", desc="hourglass",
+                         prefix="vtap hourglass", label="run ")
 
     def progress(point: str, index: int, runs: int, phase: str, done: float, planned: float) -> None:
         bar.update(index - 1 + min(done / planned, 1.0) if planned > 0 else index - 1, runs,
@@ -66,7 +80,8 @@ def run(args: argparse.Namespace) -> int:
         try:
             with bar:
                 summaries = run_series(scenario, seeds=args.seeds, out_dir=out, threads=args.threads,
-                                       progress=progress)
+                                       progress=progress, jobs=args.jobs, resume=args.resume,
+                                       status=not args.quiet)
         except FieldError as exc:
             print(f"vtap hourglass: {exc}", file=sys.stderr)
             return 1
