@@ -300,5 +300,16 @@ def test_validation_checks_on_known_summaries(tmp_path):
     assert clog.passed and clog.measured == pytest.approx(5 / 6)
     weak = checks.clogging_check([_summary(3, None, True), _summary(6, 0.1, False)], tmp_path)
     assert not weak.passed  # 1/1 vs 0/1: the Wilson intervals overlap
+    # vtap validate's comparison: the gap between the intervals, positive exactly when clogging_check passes
+    from vtap_hourglass.statistics import wilson_interval
+    from vtap_hourglass.validation import clogging_comparison
+
+    split = checks.clog_split(runs)
+    assert (split.below.clogged, split.below.runs, split.above.clogged, split.above.runs) == (5, 6, 0, 7)
+    assert split.gap == pytest.approx(wilson_interval(5, 6)[0] - wilson_interval(0, 7)[1]) and split.gap > 0
+    assert clogging_comparison(split).passed and clogging_comparison(split).measured == pytest.approx(split.gap)
+    weak_split = checks.clog_split([_summary(3, None, True), _summary(6, 0.1, False)])
+    assert weak_split.gap < 0 and not clogging_comparison(weak_split).passed
+    assert checks.clog_split([_summary(6, 0.1, False)]) is None and not clogging_comparison(None).passed
     for r in (c_res, steady, clog):
         assert pathlib.Path(r.plot_path).stat().st_size > 0 and r.source and r.tolerance

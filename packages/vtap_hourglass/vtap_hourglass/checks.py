@@ -15,7 +15,7 @@ from typing import Any, Dict, List, Optional, Sequence
 import numpy as np
 
 from vtap_hourglass.beverloo import BeverlooFit, beverloo_rate_kgps, fit_beverloo
-from vtap_hourglass.series import clog_stats, steady_rate_of
+from vtap_hourglass.series import ClogStat, clog_stats, steady_rate_of
 
 BEVERLOO_SOURCE = ("Beverloo, Leniger & van de Velde 1961, Chem. Eng. Sci. 15, 260; ranges as in Nedderman 1992, "
                    "Statics and Kinematics of Granular Materials, ch. 10")
@@ -168,11 +168,7 @@ def clogging_check(summaries: Sequence[Dict[str, Any]], out_dir: Path,
                    split_ratio: float = CLOG_SPLIT_RATIO) -> CheckResult:
     """Clogging probability rises sharply below D0/d ~ 5: the pooled probability below split_ratio must exceed the
     pooled probability at or above it, with disjoint 95 % Wilson intervals. measured = p(below) - p(above)."""
-    from vtap_hourglass.statistics import wilson_interval
-
     stats = clog_stats(summaries)
-    below = [c for c in stats if c.orifice_to_grain_ratio < split_ratio - 1e-6]
-    above = [c for c in stats if c.orifice_to_grain_ratio >= split_ratio - 1e-6]
     plot = Path(out_dir) / "clogging.png"
     plt = _plt()
     fig, ax = plt.subplots(figsize=(6.5, 4))
@@ -193,15 +189,51 @@ def clogging_check(summaries: Sequence[Dict[str, Any]], out_dir: Path,
     fig.tight_layout()
     fig.savefig(plot, dpi=110)
     plt.close(fig)
-    if not below or not above:
+    split = clog_split(summaries, split_ratio)
+    if split is None:
         return CheckResult("hourglass: clogging rises below D0/d ~ 5", math.nan, "> 0 with disjoint intervals",
                            f"95 % Wilson (needs runs on both sides of D0/d = {split_ratio:g})", CLOG_SOURCE, False,
                            str(plot))
-    kb, nb = sum(c.clogged for c in below), sum(c.runs for c in below)
-    ka, na = sum(c.clogged for c in above), sum(c.runs for c in above)
-    lo_b, hi_b = wilson_interval(kb, nb)
-    lo_a, hi_a = wilson_interval(ka, na)
-    measured = kb / nb - ka / na
-    return CheckResult("hourglass: clogging rises below D0/d ~ 5", measured, "> 0 with disjoint intervals",
-                       f"95 % Wilson: below {split_ratio:g}: {kb}/{nb} [{lo_b:.2f}, {hi_b:.2f}], at or above: "
-                       f"{ka}/{na} [{lo_a:.2f}, {hi_a:.2f}]", CLOG_SOURCE, lo_b > hi_a, str(plot))
+    return CheckResult("hourglass: clogging rises below D0/d ~ 5", split.difference, "> 0 with disjoint intervals",
+                       split.text(), CLOG_SOURCE, split.gap > 0, str(plot))
+
+
+@dataclass(frozen=True)
+class ClogSplit:
+    """The runs pooled below a D0/d and at or above it: clogged / runs and the 95 % Wilson interval of each side
+    (each a ClogStat whose orifice_to_grain_ratio is its side's narrowest)."""
+
+    split_ratio: float
+    below: ClogStat
+    above: ClogStat
+
+    @property
+    def difference(self) -> float:
+        """p(below) - p(at or above)."""
+        return self.below.probability - self.above.probability
+
+    @property
+    def gap(self) -> float:
+        """The low end of the interval below minus the high end of the one above: > 0 when they are disjoint."""
+        return self.below.low - self.above.high
+
+    def text(self) -> str:
+        b, a = self.below, self.above
+        return (f"95 % Wilson: below {self.split_ratio:g}: {b.clogged}/{b.runs} [{b.low:.2f}, {b.high:.2f}], at or "
+                f"above: {a.clogged}/{a.runs} [{a.low:.2f}, {a.high:.2f}]")
+
+
+def clog_split(summaries: Sequence[Dict[str, Any]], split_ratio: float = CLOG_SPLIT_RATIO) -> Optional[ClogSplit]:
+    """The runs pooled on either side of split_ratio (None without runs on both sides)."""
+    from vtap_hourglass.statistics import wilson_interval
+
+    stats = clog_stats(summaries)
+    sides = ([c for c in stats if c.orifice_to_grain_ratio < split_ratio - 1e-6],
+             [c for c in stats if c.orifice_to_grain_ratio >= split_ratio - 1e-6])
+    if not all(sides):
+        return None
+    pooled = []
+    for side in sides:
+        k, n = sum(c.clogged for c in side), sum(c.runs for c in side)
+        pooled.append(ClogStat(side[0].orifice_to_grain_ratio, n, k, *wilson_interval(k, n)))
+    return ClogSplit(split_ratio, *pooled)

@@ -16,7 +16,7 @@ from pathlib import Path
 from typing import Dict, List, Sequence
 
 from vtap_hourglass import checks
-from vtap_validate.comparison import Expectation, compare
+from vtap_validate.comparison import Expectation, at_least, compare
 from vtap_validate.registry import FULL, QUICK, Check, Context, Outcome
 from vtap_validate.run_cache import engine_version
 
@@ -78,14 +78,21 @@ def _clogging(ctx: Context) -> Outcome:
     out.mkdir(parents=True, exist_ok=True)
     result = checks.clogging_check(summaries, out)
     outcome = Outcome()
-    # measured = p(clog below D0/d 5) - p(at or above); the check passes only with disjoint Wilson intervals, which
-    # a difference alone cannot express: the verdict is the hourglass package's own.
-    outcome.comparisons.append(compare("clogging: p(below 5) - p(at or above 5)", result.measured,
-                                       Expectation("at_least", result.source, low=0.0 if result.passed else math.inf),
-                                       note=result.tolerance))
+    outcome.comparisons.append(clogging_comparison(checks.clog_split(summaries)))
     if result.plot_path:
         outcome.plots.append(Path(result.plot_path))
     return outcome
+
+
+def clogging_comparison(split):
+    """The clogging check as one comparison: the 95 % Wilson intervals below and at or above D0/d = 5 must be
+    disjoint, i.e. the low end below minus the high end above must be positive (clogging_check's verdict)."""
+    r = checks.CLOG_SPLIT_RATIO
+    quantity = f"clogging: Wilson low end below D0/d {r:g} minus high end at or above (> 0: disjoint)"
+    if split is None:
+        return compare(quantity, None, at_least(0.0, checks.CLOG_SOURCE), note=f"needs runs on both sides of {r:g}")
+    return compare(quantity, split.gap, at_least(0.0, checks.CLOG_SOURCE),
+                   note=f"{split.text()}; p(below) - p(at or above) = {split.difference:.2f}")
 
 
 def validation_checks() -> List[Check]:

@@ -15,7 +15,8 @@ curve of tap_runs.curve_ensembles: 8 beds per method, 40 taps) and for the paper
 only the bound and the compaction are checked; the table gives the largest reading of any single bed beside the
 mean's. The same 150-tap program on the USP cylinder is shown beside the wide bed (not checked), and the radial
 packing profiles of both after the last tap are plotted (vtap_validate.radial). The 40-tap curves' fitted
-asymptotes are listed, not checked: that program stops short of its plateau.
+asymptotes are listed, not checked: that program stops short of its plateau. So are the same beds' 400-tap programs
+(tap_runs.long_ensembles, 6 beds per method, compaction_law's runs): shown, not checked, for the same reasons.
 
 One extra curve, shown but not checked: the scaled 3 mm drop with glass beads' friction (the wall-effect scenario's
 0.092, grains and wall) instead of 0.5, on the USP cylinder. Whether a bed above 0.65 crystallised is read from the
@@ -29,7 +30,8 @@ from vtap_report.compaction_laws import fit_law
 from vtap_validate import correlations as corr
 from vtap_validate import radial, structure
 from vtap_validate.checks import plotting
-from vtap_validate.checks.tap_runs import curve, curve_ensembles, curve_variant, rested_curve, run_named
+from vtap_validate.checks.tap_runs import (curve, curve_ensembles, curve_variant, long_ensembles, rested_curve,
+                                           run_named)
 from vtap_validate.comparison import at_least, at_most, compare, in_range
 from vtap_validate.registry import FULL, QUICK, Check, Context, Outcome
 from vtap_validate.run_cache import require_ok, variant
@@ -118,6 +120,17 @@ def run(ctx: Context) -> Outcome:
         line, = ax.plot(n, mean, "o-", ms=3, lw=1, label=label)
         for row in each:
             ax.plot(n, row, "-", lw=0.5, alpha=0.3, color=line.get_color())
+    # the long programs of compaction_law on the same cylinder (quick mode; in full mode they are the curves above)
+    for ens in (long_ensembles(ctx).values() if ctx.mode == QUICK else ()):
+        n, mean, _ = ens.mean_curve(key)
+        each = ens.curves(key)[1]
+        label = f"{ens.label}, {int(n[-1])} taps, mean of {len(ens.seeds)} beds (not checked)"
+        rows.append(_row(label, n, mean, each, fit_law("stretched_exp", n, mean)))
+        ax.plot(n, mean, "v:", ms=3, lw=1, label=label)
+        crystal = [r["end_structure"]["crystal_like_fraction"] for r in ens.records]
+        outcome.notes.append(f"{label}: largest single-bed bulk reading {each.max():.4f}, the beds' largest "
+                             f"{', '.join(f'{v:.4f}' for v in each.max(axis=1))}; crystal-like after the last tap "
+                             f"{min(crystal):.1%}-{max(crystal):.1%} of the interior")
     for base, label in MONO_TABLE_CASES:
         n, phi = curve(run_named(ctx, base), key)
         outcome.comparisons += [compare(f"{label}: largest bulk packing over {int(n[-1])} taps", float(phi.max()),
