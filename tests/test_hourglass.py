@@ -278,7 +278,8 @@ def _summary(ratio: float, rate_kgps: float | None, clogged: bool, seed: int = 1
         "level_start_m": 0.06, "level_end_m": 0.03}
     return {"scenario": f"p{ratio:g}", "seed": seed, "orifice_diameter_m": ratio * d, "mean_grain_diameter_m": d,
             "orifice_to_grain_ratio": ratio, "cylinder_diameter_m": 0.048, "bulk_density_kgpm3": 1400.0,
-            "clogged": clogged, "clog_events": [], "phases": [{"name": "discharge", "steady": steady}]}
+            "clogged": clogged, "clog_events": [], "phases": [{"name": "discharge", "steady": steady}],
+            "grains": 600, "counted_grains": 20 + seed if clogged else 600}
 
 
 def test_validation_checks_on_known_summaries(tmp_path):
@@ -311,5 +312,8 @@ def test_validation_checks_on_known_summaries(tmp_path):
     weak_split = checks.clog_split([_summary(3, None, True), _summary(6, 0.1, False)])
     assert weak_split.gap < 0 and not clogging_comparison(weak_split).passed
     assert checks.clog_split([_summary(6, 0.1, False)]) is None and not clogging_comparison(None).passed
+    from vtap_hourglass.validation import avalanche_note
+
+    assert avalanche_note(runs[4:7] + runs[9:11]).endswith("D0/d 3: 20, 21, 22; D0/d 6: >= 600, >= 600")
     for r in (c_res, steady, clog):
         assert pathlib.Path(r.plot_path).stat().st_size > 0 and r.source and r.tolerance

@@ -79,9 +79,25 @@ def _clogging(ctx: Context) -> Outcome:
     result = checks.clogging_check(summaries, out)
     outcome = Outcome()
     outcome.comparisons.append(clogging_comparison(checks.clog_split(summaries)))
+    outcome.notes.append(avalanche_note(summaries))
     if result.plot_path:
         outcome.plots.append(Path(result.plot_path))
     return outcome
+
+
+def avalanche_note(summaries: Sequence[Dict]) -> str:
+    """Per D0/d, the grains each run let through: before its lasting clog (the avalanche, Zuriguel et al.'s s), or
+    in all, for a run that did not clog (s is larger: censored by the fill and the window)."""
+    from vtap_hourglass.series import ended_clogged
+
+    by: Dict[float, List[str]] = {}
+    for s in summaries:
+        passed = int(s["counted_grains"])
+        by.setdefault(round(float(s["orifice_to_grain_ratio"]), 6), []).append(
+            f"{passed}" if ended_clogged(s) else f">= {passed}")
+    return ("grains through the orifice per run (a clogged run's avalanche; '>=' a run that did not clog, out of "
+            f"{summaries[0]['grains'] if summaries else 0}): "
+            + "; ".join(f"D0/d {r:g}: {', '.join(v)}" for r, v in sorted(by.items())))
 
 
 def clogging_comparison(split):
