@@ -5,7 +5,7 @@
   source: Beverloo, Leniger & van de Velde 1961, Chem. Eng. Sci. 15, 260; ranges as in Nedderman 1992, Statics and
     Kinematics of Granular Materials, ch. 10
   passed: true
-  plot_path: /tmp/hg/sweep_all/beverloo.png
+  plot_path: beverloo.png
 - name: 'hourglass: Beverloo k'
   measured: 1.5236857352729662
   expected: 1.0-3.0
@@ -13,7 +13,7 @@
   source: Beverloo, Leniger & van de Velde 1961, Chem. Eng. Sci. 15, 260; ranges as in Nedderman 1992, Statics and
     Kinematics of Granular Materials, ch. 10
   passed: true
-  plot_path: /tmp/hg/sweep_all/beverloo.png
+  plot_path: beverloo.png
 - name: 'hourglass: steady flow while the fill height falls'
   measured: 0.058619489035518724
   expected: '0'
@@ -21,7 +21,7 @@
   source: Janssen 1895 (pressure at the orifice saturates once the bed is deeper than ~ the silo diameter), so W
     does not depend on the fill height; Nedderman 1992 ch. 10
   passed: true
-  plot_path: /tmp/hg/sweep_all/steady_flow.png
+  plot_path: steady_flow.png
 - name: 'hourglass: clogging rises below D0/d ~ 5'
   measured: 0.5
   expected: '> 0 with disjoint intervals'
@@ -29,4 +29,4 @@
   source: 'Zuriguel et al. 2005, Phys. Rev. E 71, 051303 (3-D silo of spheres: the mean avalanche size diverges
     near D0/d = 4.9; clogging becomes rare above)'
   passed: false
-  plot_path: /tmp/hg/sweep_all/clogging.png
+  plot_path: clogging.png

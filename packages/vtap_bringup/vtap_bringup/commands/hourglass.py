@@ -7,6 +7,7 @@ docs/hourglass.md.
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from pathlib import Path
 
@@ -99,7 +100,9 @@ def run(args: argparse.Namespace) -> int:
     if len({round(float(s["orifice_to_grain_ratio"]), 9) for s in summaries}) > 1:
         results = (checks.beverloo_checks(summaries, out) + [checks.steady_flow_check(summaries, out),
                                                              checks.clogging_check(summaries, out)])
-        write_yaml(out / "checks.yaml", [r.__dict__ for r in results])
+        # plot paths relative to the series directory: the directory can move (or be copied into docs/)
+        write_yaml(out / "checks.yaml", [{**r.__dict__, "plot_path": r.plot_path and os.path.relpath(r.plot_path, out)}
+                                         for r in results])
         for r in results:
             print(f"{'PASS' if r.passed else 'FAIL'} {r.name}: measured {r.measured:.4g}, expected {r.expected}, "
                   f"tolerance {r.tolerance}; source: {r.source}")
