@@ -111,9 +111,9 @@ def run(ctx: Context) -> Outcome:
         outcome.notes.append(f"stretched-exp. rho_inf of the {common}-tap mean curves (an extrapolation, not checked): "
                              f"{hi_f.values['rho_inf']:.4f} +/- {hi_f.errors['rho_inf']:.4f} (14 mm) vs "
                              f"{lo_f.values['rho_inf']:.4f} +/- {lo_f.errors['rho_inf']:.4f} (3 mm)")
-    _late_program(ctx, outcome)
     plotting.tap_axes(ax, "apparent packing fraction", f"Tap curves and compaction laws ({ctx.mode})")
     outcome.plots.append(plotting.save(fig, ctx.out_dir / "compaction_law.png"))
+    _late_program(ctx, outcome)
     return outcome
 
 
@@ -142,6 +142,13 @@ def _late_program(ctx: Context, outcome: Outcome) -> None:
         diff, se = float(late14.mean() - late3.mean()), math.nan
         note = f"{late14.mean():.4f} (14 mm, seeds {high.seeds}) vs {late3.mean():.4f} (3 mm, seeds {low.seeds})"
     outcome.comparisons.append(_rise(quantity, diff, se, note))
+    if paired(low, high) and np.array_equal(n3, n14) and len(low.seeds) > 1:
+        # the difference at every count: where the two drops part, and which way (a crossing shows here)
+        steps = [paired_difference(each3[:, i], each14[:, i]) for i in range(1, n3.size)]
+        outcome.notes.append(f"{last}-tap programs, 14 mm minus 3 mm drop at each reading (mean of the "
+                             f"{len(low.seeds)} pairs ± standard error): "
+                             + ", ".join(f"{int(c)}: {d:+.4f} ± {e:.4f}" for c, (d, e) in
+                                         zip(n3[1:], steps, strict=True)))
     rows = []
     fig, ax = plotting.figure()
     for ens, colour in ((low, "tab:blue"), (high, "tab:red")):
