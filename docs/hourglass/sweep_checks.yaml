@@ -1,21 +1,21 @@
 - name: 'hourglass: Beverloo C'
-  measured: 0.5648982950751903
+  measured: 0.541875100905486
   expected: 0.5-0.7
-  tolerance: range (fit +/- 0.045; fit over 3 runs, D0/d >= 4, R^2 = 0.9990)
+  tolerance: range (fit +/- 0.024; fit over 3 runs, D0/d >= 4, R^2 = 0.9997)
   source: Beverloo, Leniger & van de Velde 1961, Chem. Eng. Sci. 15, 260; ranges as in Nedderman 1992, Statics and
     Kinematics of Granular Materials, ch. 10
   passed: true
   plot_path: beverloo.png
 - name: 'hourglass: Beverloo k'
-  measured: 1.5236857352729662
+  measured: 1.4139156836238114
   expected: 1.0-3.0
-  tolerance: range (fit +/- 0.11; fit over 3 runs, D0/d >= 4, R^2 = 0.9990)
+  tolerance: range (fit +/- 0.064; fit over 3 runs, D0/d >= 4, R^2 = 0.9997)
   source: Beverloo, Leniger & van de Velde 1961, Chem. Eng. Sci. 15, 260; ranges as in Nedderman 1992, Statics and
     Kinematics of Granular Materials, ch. 10
   passed: true
   plot_path: beverloo.png
 - name: 'hourglass: steady flow while the fill height falls'
-  measured: 0.058619489035518724
+  measured: 0.06180008039631738
   expected: '0'
   tolerance: <= 0.1 (worst of 4 equal-time parts vs the window's W; 1 runs, fill levels 58->29 mm)
   source: Janssen 1895 (pressure at the orifice saturates once the bed is deeper than ~ the silo diameter), so W
