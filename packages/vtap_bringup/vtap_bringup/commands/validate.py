@@ -19,7 +19,7 @@ from vtap_bringup.commands import Command
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     mode = parser.add_mutually_exclusive_group()
     mode.add_argument("--quick", dest="mode", action="store_const", const="quick",
-                      help="scaled scenarios that finish in minutes (default)")
+                      help="scaled scenarios, minutes to an hour per run (default)")
     mode.add_argument("--full", dest="mode", action="store_const", const="full",
                       help="the full-size scenarios (the paper's Table 3-1 at full size: hours)")
     parser.set_defaults(mode="quick")
