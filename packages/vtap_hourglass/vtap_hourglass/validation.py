@@ -111,10 +111,32 @@ def clogging_comparison(split):
                    note=f"{split.text()}; p(below) - p(at or above) = {split.difference:.2f}")
 
 
+BEVERLOO_DOC = f"""The discharge of an hourglass through orifices of D0/d = 3, 4, 5 and 6 (quick mode:
+scenarios/hourglass/orifice_sweep.yaml, 1800 glass beads of 4 mm, E softened to 5 MPa, in a 48 mm glass with 60 deg
+cones, one seed per orifice; full mode: orifice_sweep_full.yaml). The Beverloo law
+W = C rho_b sqrt(g) (D0 - k d)^(5/2) is fitted to the steady rates of the orifices at
+D0/d >= {checks.BEVERLOO_MIN_RATIO:g} (narrower ones flow intermittently): C must lie in
+{checks.C_RANGE[0]:g}-{checks.C_RANGE[1]:g} and k in {checks.K_RANGE[0]:g}-{checks.K_RANGE[1]:g}. The flow must be
+steady while the fill height falls, for D0/d > {checks.STEADY_MIN_RATIO:g} with a complete window: each of four
+equal-time parts of the steady window within {checks.STEADY_TOLERANCE * 100:g} % of the window's rate (a part holds ~300
+grains: ~6 % from counting alone). The runs and their flow curves: docs/hourglass.md.
+
+Sources: {checks.BEVERLOO_SOURCE}; {checks.STEADY_SOURCE}."""
+
+CLOGGING_DOC = f"""The fraction of runs whose orifice jams for good (no grain for 0.1 s while grains remain above, not
+resumed within 0.3 s) at D0/d = 3, 4, 5 and 6 (scenarios/hourglass/clogging.yaml: 600 grains of 4 mm glass, at most
+1 s of flow; {SERIES[QUICK]["clogging"][1]} seeds per orifice in quick mode, {SERIES[FULL]["clogging"][1]} in full
+mode). The runs below D0/d = {checks.CLOG_SPLIT_RATIO:g} and those at or above it are pooled: the 95 % Wilson interval
+below must lie wholly above the one at or above. A run's chance to jam grows with the grains it lets through, which
+the fill and the window bound (600 grains, 1 s): the grains each run passed are listed with the verdict.
+
+Source: {checks.CLOG_SOURCE}."""
+
+
 def validation_checks() -> List[Check]:
     return [
         Check("hourglass_beverloo", "Hourglass: Beverloo law (C, k) and steady flow while the fill height falls",
-              (QUICK, FULL), _beverloo, checks.BEVERLOO_SOURCE),
+              (QUICK, FULL), _beverloo, BEVERLOO_DOC),
         Check("hourglass_clogging", "Hourglass: clogging probability rises sharply below D0/d ~ 5",
-              (QUICK, FULL), _clogging, checks.CLOG_SOURCE),
+              (QUICK, FULL), _clogging, CLOGGING_DOC),
     ]
