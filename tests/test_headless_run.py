@@ -91,3 +91,18 @@ def test_the_program_reads_the_bed_at_the_end_of_the_rest_when_it_is_still():
     still, moving = rested.readings[2].state, hurried.readings[2].state
     assert still.kinetic_energy_j < 0.01 * moving.kinetic_energy_j
     assert still.kinetic_energy_j / still.particle_count < tiny.fill.settle.kinetic_energy_per_grain_j
+
+
+def test_the_headless_pour_reports_its_progress_until_the_bed_settles():
+    # progress(sim time since the pour started, kinetic energy per grain) after every batch of steps: what
+    # vtap validate's status lines during a long pour are made of
+    from vtap_bringup.headless_run import pour
+    from vtap_sim.experiment import Experiment
+
+    exp = Experiment(vtap_scenario.load_file(REPO / "scenarios" / "tiny.yaml"), threads=1)
+    calls = []
+    finished = pour(exp, progress=lambda t, ke: calls.append((t, ke)))
+    assert finished.settled and len(calls) > 1
+    times = [t for t, _ in calls]
+    assert times == sorted(times) and 0.0 < times[0] and times[-1] <= finished.state.time_s
+    assert all(ke >= 0.0 for _, ke in calls)

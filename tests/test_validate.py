@@ -428,3 +428,22 @@ def test_the_compaction_check_compares_the_late_readings_of_the_long_programs(tm
     assert any(c.quantity.startswith("apparent packing after 40 taps") for c in outcome.comparisons)
     assert (tmp_path / "compaction_law_long.png").stat().st_size > 0
     assert any(t[0].startswith("Compaction-law fits to the mean of the long programs") for t in outcome.tables)
+
+
+def test_a_long_pour_prints_a_status_line_at_most_every_so_often():
+    import io
+
+    from vtap_validate.run_cache import PourStatus
+
+    scenario = vtap_scenario.load_file(REPO / "scenarios" / "tiny.yaml")
+    out = io.StringIO()
+    PourStatus(scenario, out, every_s=0.0)(0.125, 3.5e-9)
+    settle = scenario.fill.settle
+    assert out.getvalue() == (f"vtap validate: tiny: pouring: 0.125 of at most {settle.max_time_s:g} s simulated, "
+                              f"kinetic energy per grain 3.5e-09 J (settled below "
+                              f"{settle.kinetic_energy_per_grain_j:.3g} J)\n")
+    quiet = io.StringIO()
+    status = PourStatus(scenario, quiet, every_s=3600.0)
+    for t in (0.1, 0.2, 0.3):
+        status(t, 1e-9)
+    assert quiet.getvalue() == ""  # within the hour: nothing yet

@@ -38,6 +38,7 @@ PROGRAM_ID = "headless"
 
 # progress(tap_index, taps_planned, apparent_density_kgpm3, packing_fraction), as vtap_bringup.progress.TapProgress
 ProgressCallback = Callable[[int, int, float, float], None]
+PourProgress = Callable[[float, float], None]  # (sim time since the pour started [s], kinetic energy per grain [J])
 
 
 @dataclass
@@ -93,13 +94,16 @@ def clock_time_s(t_s: float) -> float:
     return int(round(t_s * 1e9)) * 1e-9
 
 
-def pour(exp: Experiment) -> PourFinished:
-    """Pour and settle the scenario's fill; the PourFinished event (settled or given up)."""
+def pour(exp: Experiment, progress: Optional[PourProgress] = None) -> PourFinished:
+    """Pour and settle the scenario's fill; the PourFinished event (settled or given up). progress is called after
+    every batch of steps with (sim time since the pour started [s], mean kinetic energy per grain [J])."""
     exp.start_pour()
     while exp.mode == POURING:
         for ev in exp.advance(ADVANCE_STEPS).events:
             if isinstance(ev, PourFinished):
                 return ev
+        if progress is not None:
+            progress(*exp.pour_progress())
     raise RuntimeError("the pour ended without a PourFinished event")
 
 

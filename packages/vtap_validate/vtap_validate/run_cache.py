@@ -158,6 +158,25 @@ class RunCache:
         return record
 
 
+class PourStatus:
+    """A status line at most every every_s seconds of wall time while a bed settles (a tri-modal pour runs for
+    most of an hour): the sim time against the settle limit and the kinetic energy against its threshold."""
+
+    def __init__(self, scenario: Scenario, stream: TextIO, every_s: float = 60.0) -> None:
+        self.scenario, self.stream, self.every_s = scenario, stream, every_s
+        self._last = time.monotonic()
+
+    def __call__(self, elapsed_s: float, kinetic_energy_per_grain_j: float) -> None:
+        now = time.monotonic()
+        if now - self._last < self.every_s:
+            return
+        self._last = now
+        settle = self.scenario.fill.settle
+        print(f"vtap validate: {self.scenario.name}: pouring: {elapsed_s:.3f} of at most {settle.max_time_s:g} s "
+              f"simulated, kinetic energy per grain {kinetic_energy_per_grain_j:.3g} J (settled below "
+              f"{settle.kinetic_energy_per_grain_j:.3g} J)", file=self.stream, flush=True)
+
+
 class _LineStream:
     """A worker's status stream: sys.stderr without a terminal (plain status lines; two tqdm bars from two
     processes would overwrite each other)."""
@@ -202,7 +221,7 @@ def _run(scenario: Scenario, threads: int, stream: TextIO) -> Dict[str, Any]:
     started = time.monotonic()
     exp = Experiment(scenario, threads=threads)
     print(f"vtap validate: {scenario.name}: pouring ...", file=stream, flush=True)
-    poured = pour(exp)
+    poured = pour(exp, progress=PourStatus(scenario, stream))
     overlap_poured = float(exp.diagnostics().get("max_overlap_ratio", float("nan")))
     core_poured = core_packing_fraction(exp)
     print(f"vtap validate: {scenario.name}: {poured.message}; {poured.state.particle_count} grains, "
