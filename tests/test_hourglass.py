@@ -93,11 +93,10 @@ def test_validation_series_are_cached_by_scenario_content(tmp_path):
     from vtap_hourglass.validation import series_directory
 
     base = load_hourglass(tiny())
-    same = series_directory(tmp_path, "tiny", load_hourglass(tiny()), 3)
-    assert series_directory(tmp_path, "tiny", base, 3) == same
+    same = series_directory(tmp_path, "tiny", load_hourglass(tiny()))
+    assert series_directory(tmp_path, "tiny", base) == same
     changed = load_hourglass(tiny(**{"duration_s: 1.0": "duration_s: 0.5"}))
-    assert series_directory(tmp_path, "tiny", changed, 3) != same  # an edited scenario runs again
-    assert series_directory(tmp_path, "tiny", base, 10) != same     # so does another seed count
+    assert series_directory(tmp_path, "tiny", changed) != same  # an edited scenario runs again
 
 
 # ---- analysis units ----------------------------------------------------------------------------------------------
@@ -249,6 +248,13 @@ def test_a_series_runs_side_by_side_and_a_stopped_one_resumes(tmp_path, capfd):
     assert figures(resumed) == figures(alone)
     assert (first_dir / "summary.yaml").stat().st_mtime_ns == kept  # not run again
     assert (second_dir / "summary.yaml").is_file() and not second_dir.with_name("seed_3.partial").exists()
+    # more seeds in the same directory: the two finished runs are kept, only the third is run
+    more = run_series(s, seeds=3, out_dir=tmp_path / "side", threads=1, resume=True)
+    assert "2/3 runs of tiny_hourglass already in" in capfd.readouterr().err
+    assert figures(more[:2]) == figures(alone) and [e["seed"] for e in more] == [2, 3, 4]
+    assert (first_dir / "summary.yaml").stat().st_mtime_ns == kept
+    fewer = run_series(s, seeds=1, out_dir=tmp_path / "side", threads=1, resume=True)  # fewer: nothing to run
+    assert figures(fewer) == figures(alone[:1]) and "1/1 runs of tiny_hourglass already in" in capfd.readouterr().err
     with pytest.raises(ValueError, match="jobs = 0"):
         run_series(s, jobs=0, out_dir=tmp_path / "x")
 

@@ -1,4 +1,4 @@
-# hourglass/clogging — clogging probability vs D0/d over seeds: `vtap hourglass scenarios/hourglass/clogging.yaml --seeds 3`.
+# hourglass/clogging — clogging probability vs D0/d over seeds: `vtap hourglass scenarios/hourglass/clogging.yaml --seeds 8`.
 #
 # What it shows: the fraction of runs whose orifice jams for good (no grain for 0.1 s while grains remain above, not
 # resumed within 0.3 s; without vibration a jammed arch stays) within 1 s of opening, with its 95 % Wilson
@@ -13,9 +13,10 @@
 # Materials, grains and glass as in orifice_sweep.yaml (4 mm glass beads, E softened to 5 MPa for an ~8 us step;
 # mu = 0.5, e = 0.5, Hertz-Mindlin; a 48 mm glass with 60 deg cones), whose header explains the choices.
 # Scaling: 600 grains per run (a bed ~0.4 cylinder diameters deep: Janssen screening is incomplete, which matters
-# little for whether an arch forms at the orifice). 4 orifices x 3 seeds took about an hour on the loaded 2-core
-# machine with the earlier 0.5 s window; the 1 s window makes the runs that keep flowing (D0/d = 4, 5) up to twice
-# as long (not measured yet); D0/d = 6 empties the bulb within ~0.5 s anyway.
+# little for whether an arch forms at the orifice). Measured 2026-12-23 (2 shared cores, one thread per run):
+# 103-245 s per run at D0/d = 3 (they jam), 308-329 s at 4, 260-270 s at 5, 172-175 s at 6; `vtap validate`
+# runs 8 seeds (quick; fewer cannot resolve the check while D0/d = 4 keeps flowing, see vtap_hourglass.validation)
+# or 20 (full).
 name: clogging
 description: Clogging probability over seeds, D0/d = 3-6, 600 grains of 4 mm glass, at most 1 s of flow per run.
 seed: 1

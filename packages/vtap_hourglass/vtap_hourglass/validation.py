@@ -1,12 +1,13 @@
 """The hourglass checks inside `vtap validate` (vtap_validate.registry imports this module when it is installed).
 
-Quick mode runs the scaled series (scenarios/hourglass/orifice_sweep.yaml, one seed; clogging.yaml, 3 seeds: about
-1-2 hours on 2 shared cores), full mode the bigger sweep (orifice_sweep_full.yaml) and 10 seeds of clogging. Each
-series runs once per scenario content and engine version: its runs are kept under <run cache>/hourglass/<scenario>-
-<hash of the scenario's normal form, engine version and seeds>/ and analysed again from their files afterwards (as
-`vtap hourglass --reanalyse` does), so a second `vtap validate` takes seconds. With --jobs the runs go side by side;
-a series stopped part way keeps its finished runs and the next `vtap validate` runs only the others (run_series with
-resume). The checks themselves are vtap_hourglass.checks (Beverloo C and k, steady flow, clogging).
+Quick mode runs the scaled series (scenarios/hourglass/orifice_sweep.yaml, one seed; clogging.yaml, 8 seeds: about
+2-3 hours on 2 shared cores), full mode the bigger sweep (orifice_sweep_full.yaml) and 20 seeds of clogging. Each
+run is simulated once per scenario content and engine version: a series' runs are kept under <run cache>/hourglass/
+<scenario>-<hash of the scenario's normal form and engine version>/<orifice>/seed_<n>/ and analysed again from their
+files afterwards (as `vtap hourglass --reanalyse` does), so a second `vtap validate` takes seconds. The seed count is
+not in the key: full mode's 20 seeds start from quick mode's 8. With --jobs the runs go side by side; a series stopped
+part way keeps its finished runs and the next `vtap validate` runs only the others (run_series with resume). The
+checks themselves are vtap_hourglass.checks (Beverloo C and k, steady flow, clogging).
 """
 from __future__ import annotations
 
@@ -20,30 +21,35 @@ from vtap_validate.comparison import Expectation, at_least, compare
 from vtap_validate.registry import FULL, QUICK, Check, Context, Outcome
 from vtap_validate.run_cache import engine_version
 
-SERIES = {QUICK: {"sweep": ("orifice_sweep", 1), "clogging": ("clogging", 3)},
-          FULL: {"sweep": ("orifice_sweep_full", 1), "clogging": ("clogging", 10)}}
+# Clogging seeds: with D0/d = 4 not jamming within the 600-grain fill (Zuriguel et al. 2005: its mean avalanche
+# runs to thousands of grains in 3-D), the pooled Wilson intervals can only part from 6 seeds per orifice on
+# (3/6 vs 0/6 overlap; 6/12 vs 0/12 part by 0.01); 8 leave room for one stray run (8/16 vs 0/16 part by 0.09).
+SERIES = {QUICK: {"sweep": ("orifice_sweep", 1), "clogging": ("clogging", 8)},
+          FULL: {"sweep": ("orifice_sweep_full", 1), "clogging": ("clogging", 20)}}
 
 
-def series_directory(cache_directory: Path, name: str, scenario, seeds: int) -> Path:
-    """Where a series' runs are kept: keyed by the scenario's normal form, the engine version and the seed count,
-    so a changed scenario file does not reuse the old file's runs."""
-    text = f"{scenario.to_yaml()}\nengine {engine_version()}\nseeds {seeds}"
+def series_directory(cache_directory: Path, name: str, scenario) -> Path:
+    """Where a series' runs are kept: keyed by the scenario's normal form and the engine version, so a changed
+    scenario file does not reuse the old file's runs; a run's seed is its own subdirectory, so series of more seeds
+    reuse the runs of fewer (run_series' resume checks each run's scenario before reusing it)."""
+    text = f"{scenario.to_yaml()}\nengine {engine_version()}"
     return Path(cache_directory) / "hourglass" / f"{name}-{hashlib.sha256(text.encode()).hexdigest()[:16]}"
 
 
 def _series(ctx: Context, which: str) -> List[Dict]:
     """The run summaries of one series, simulated once per scenario content and engine version."""
-    from vtap_hourglass.series import StatusLines, collect_run_summaries, run_series
+    from vtap_hourglass.series import StatusLines, finished_run, run_series, series_plan
     from vtap_scenario import load_hourglass
 
     name, seeds = SERIES[ctx.mode][which]
     scenario = load_hourglass(ctx.scenarios_dir / "hourglass" / f"{name}.yaml")
-    out = series_directory(ctx.cache.directory, name, scenario, seeds)
-    done = collect_run_summaries(out)
-    if ctx.cache.reuse and len(done) == len(scenario.sweep_points()) * seeds:
-        return done
-    print(f"  hourglass: running {name} ({len(scenario.sweep_points())} orifices x {seeds} seed(s)) into {out}",
-          flush=True)
+    out = series_directory(ctx.cache.directory, name, scenario)
+    plan = series_plan(scenario, seeds, out)
+    if ctx.cache.reuse and all(finished_run(s, run_dir) is not None for s, run_dir in plan):
+        print(f"  hourglass: reusing the {len(plan)} runs of {name} in {out}", flush=True)
+    else:
+        print(f"  hourglass: running {name} ({len(scenario.sweep_points())} orifices x {seeds} seed(s)) into {out}",
+              flush=True)
     # resumed: a series stopped part way keeps its finished runs (each run's directory is complete or absent)
     return run_series(scenario, seeds=seeds, out_dir=out, threads=ctx.cache.threads, jobs=ctx.cache.jobs,
                       resume=ctx.cache.reuse, progress=StatusLines(prefix="vtap validate: hourglass"))
