@@ -177,15 +177,19 @@ def test_tiny_hourglass_discharges_through_the_vtap_command(tmp_path):
     assert (tmp_path / "out" / "runs.csv").read_text().count("tiny_hourglass") == 1
 
 
-@pytest.mark.parametrize("flag, value, allowed", [("--seeds", "0", "--seeds = 0: allowed an integer >= 1"),
-                                                   ("--jobs", "0", "--jobs = 0: allowed an integer >= 1"),
-                                                   ("--threads", "-1", "--threads = -1: allowed an integer >= 0")])
+@pytest.mark.parametrize("flag, value, allowed", [
+    ("--seeds", "0", "argument --seeds: 0: allowed an integer >= 1"),
+    ("--jobs", "0", "argument --jobs: 0: allowed an integer >= 1"),
+    ("--jobs", "two", "argument --jobs: 'two': allowed an integer >= 1"),
+    ("--threads", "-1", "argument --threads: -1: allowed an integer >= 0 (0 = all cores)")])
 def test_vtap_hourglass_refuses_bad_counts(tmp_path, capsys, flag, value, allowed):
     from vtap_bringup.cli import main
 
     scenario = tmp_path / "tiny_hourglass.yaml"
     scenario.write_text(TINY)
-    assert main(["hourglass", str(scenario), "-o", str(tmp_path / "out"), flag, value]) == 2
+    with pytest.raises(SystemExit) as stop:  # argparse stops before anything runs
+        main(["hourglass", str(scenario), "-o", str(tmp_path / "out"), flag, value])
+    assert stop.value.code == 2
     assert allowed in capsys.readouterr().err and not (tmp_path / "out").exists()
 
 

@@ -102,7 +102,7 @@ def test_vtap_validate_refuses_bad_arguments():
     assert done.returncode == 2 and "not allowed with" in done.stderr
     done = subprocess.run([str(VTAP), "validate", "--quick", "--jobs", "0", "-o", "/tmp/vtap-validate-nope"], cwd=REPO,
                           capture_output=True, text=True, timeout=60)
-    assert done.returncode == 2 and "--jobs 0: allowed >= 1" in done.stderr
+    assert done.returncode == 2 and "argument --jobs: 0: allowed an integer >= 1" in done.stderr
 
 
 @pytest.fixture(scope="module")

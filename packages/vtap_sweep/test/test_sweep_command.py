@@ -111,6 +111,17 @@ def test_bad_sweeps_are_refused_before_anything_runs(tmp_path, change, words):
     assert not out.exists()
 
 
+@pytest.mark.parametrize("flag, value, words", [
+    ("--workers", "0", "argument --workers: 0: allowed an integer >= 1"),
+    ("--threads-per-point", "-1", "argument --threads-per-point: -1: allowed an integer >= 0 (0 = all cores)")])
+def test_bad_counts_are_refused_naming_the_flag(tmp_path, flag, value, words):
+    sweep = _write(tmp_path / "s.yaml", {"name": "s", "base": str(REPO / "scenarios" / "tiny.yaml"),
+                                         "parameters": [{"path": "tap.amplitude_m", "values": [1.0e-3]}]})
+    run = _vtap(sweep, "-o", tmp_path / "out", flag, value)
+    assert run.returncode == 2 and words in run.stderr, run.stderr
+    assert not (tmp_path / "out").exists()
+
+
 def test_full_needs_a_full_section_and_the_shipped_sweeps_load(tmp_path):
     no_full = _write(tmp_path / "s.yaml", {"name": "s", "base": str(REPO / "scenarios" / "tiny.yaml"),
                                            "parameters": [{"path": "tap.amplitude_m", "values": [1.0e-3]}]})

@@ -11,6 +11,7 @@ import os
 import sys
 from pathlib import Path
 
+from vtap_bringup.arguments import integer_at_least
 from vtap_bringup.commands import Command
 from vtap_bringup.progress import StatusProgress
 
@@ -18,11 +19,11 @@ from vtap_bringup.progress import StatusProgress
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("scenario", help="an hourglass scenario (a YAML file with an hourglass: section)")
     parser.add_argument("-o", "--output", default=None, help="output directory (default: hourglass-<scenario name>)")
-    parser.add_argument("--seeds", type=int, default=1,
+    parser.add_argument("--seeds", type=integer_at_least(1), default=1,
                         help="runs per orifice with seeds seed, seed+1, ... (clogging probability over seeds)")
-    parser.add_argument("--threads", type=int, default=0,
+    parser.add_argument("--threads", type=integer_at_least(0, "0 = all cores"), default=0,
                         help="engine threads (0 = all cores; results identical), shared by --jobs")
-    parser.add_argument("--jobs", type=int, default=1,
+    parser.add_argument("--jobs", type=integer_at_least(1), default=1,
                         help="runs side by side in worker processes (default 1; status lines instead of a bar)")
     parser.add_argument("--resume", action="store_true",
                         help="keep the runs of this scenario already complete in the output directory (a series "
@@ -41,15 +42,6 @@ def run(args: argparse.Namespace) -> int:
                                        write_series_tables)
     from vtap_scenario import FieldError, load_hourglass
 
-    if args.seeds < 1:
-        print(f"vtap hourglass: --seeds = {args.seeds}: allowed an integer >= 1", file=sys.stderr)
-        return 2
-    if args.jobs < 1:
-        print(f"vtap hourglass: --jobs = {args.jobs}: allowed an integer >= 1", file=sys.stderr)
-        return 2
-    if args.threads < 0:
-        print(f"vtap hourglass: --threads = {args.threads}: allowed an integer >= 0 (0 = all cores)", file=sys.stderr)
-        return 2
     try:
         scenario = load_hourglass(args.scenario)
     except FieldError as exc:

@@ -15,6 +15,7 @@ import sys
 from pathlib import Path
 from typing import Any, List
 
+from vtap_bringup.arguments import integer_at_least
 from vtap_bringup.commands import Command
 from vtap_bringup.progress import StatusProgress
 
@@ -29,9 +30,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     where = parser.add_mutually_exclusive_group()
     where.add_argument("--scheduler", default=None, metavar="tcp://HOST:PORT",
                        help="run on this existing Dask cluster (default: a LocalCluster on this machine)")
-    where.add_argument("--workers", type=int, default=None,
+    where.add_argument("--workers", type=integer_at_least(1), default=None,
                        help="worker processes of the LocalCluster (default: one per core)")
-    parser.add_argument("--threads-per-point", type=int, default=1,
+    parser.add_argument("--threads-per-point", type=integer_at_least(0, "0 = all cores"), default=1,
                         help="engine threads of each point (default 1: parallel over points; results identical)")
     parser.add_argument("--list", action="store_true", help="print the points and whether each is done; run nothing")
     parser.add_argument("--quiet", action="store_true", help="no progress output")
@@ -88,10 +89,6 @@ def run(args: argparse.Namespace) -> int:
     from vtap_sweep import aggregate, plots, results_table, sweep_file
     from vtap_sweep.execution import pending, plan, run_sweep
 
-    for name, value, lowest in (("--workers", args.workers, 1), ("--threads-per-point", args.threads_per_point, 0)):
-        if value is not None and value < lowest:
-            print(f"vtap sweep: {name} {value}: allowed an integer >= {lowest}", file=sys.stderr)
-            return 2
     if args.scheduler and not args.scheduler.startswith(("tcp://", "tls://", "inproc://", "ucx://")):
         print(f"vtap sweep: --scheduler {args.scheduler}: allowed a Dask scheduler address such as "
               "tcp://host:8786", file=sys.stderr)

@@ -13,6 +13,7 @@ import shlex
 import sys
 import time
 
+from vtap_bringup.arguments import integer_at_least
 from vtap_bringup.commands import Command
 
 
@@ -30,8 +31,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--cache", default="runs/validate-cache", help="run cache directory")
     parser.add_argument("--no-reuse", action="store_true", help="run every scenario again (ignore the cache)")
     parser.add_argument("--check", action="append", default=[], metavar="NAME", help="only this check (repeatable)")
-    parser.add_argument("--threads", type=int, default=1, help="engine threads per run (default 1)")
-    parser.add_argument("--jobs", type=int, default=1,
+    parser.add_argument("--threads", type=integer_at_least(0, "0 = all cores"), default=1,
+                        help="engine threads per run (default 1)")
+    parser.add_argument("--jobs", type=integer_at_least(1), default=1,
                         help="runs side by side where a check needs several (seed ensembles), sharing the --threads "
                              "of one run (default 1; --threads 2 --jobs 2: two one-thread runs at once)")
 
@@ -43,12 +45,6 @@ def run(args: argparse.Namespace) -> int:
     if not scenarios.is_dir():
         print(f"vtap validate: --scenarios {scenarios}: not a directory (run from the repository root or pass it)",
               file=sys.stderr)
-        return 2
-    if args.threads < 0:
-        print(f"vtap validate: --threads {args.threads}: allowed >= 0 (0 = all cores)", file=sys.stderr)
-        return 2
-    if args.jobs < 1:
-        print(f"vtap validate: --jobs {args.jobs}: allowed >= 1", file=sys.stderr)
         return 2
     out = pathlib.Path(args.out) if args.out else pathlib.Path("runs") / \
         f"validate-{args.mode}-{time.strftime('%Y%m%d-%H%M%S')}"
