@@ -13,10 +13,10 @@
 # Materials, grains and glass as in orifice_sweep.yaml (4 mm glass beads, E softened to 5 MPa for an ~8 us step;
 # mu = 0.5, e = 0.5, Hertz-Mindlin; a 48 mm glass with 60 deg cones), whose header explains the choices.
 # Scaling: 600 grains per run (a bed ~0.4 cylinder diameters deep: Janssen screening is incomplete, which matters
-# little for whether an arch forms at the orifice). Measured 2026-12-23 (2 shared cores, one thread per run):
-# 103-245 s per run at D0/d = 3 (they jam), 308-329 s at 4, 260-270 s at 5, 172-175 s at 6; `vtap validate`
-# runs 8 seeds (quick; fewer cannot resolve the check while D0/d = 4 keeps flowing, see vtap_hourglass.validation)
-# or 20 (full).
+# little for whether an arch forms at the orifice). Measured 2026-12-23 (2 shared cores, one thread per run, two
+# runs side by side): 17-65 s per run beside two single-thread pours, 103-329 s beside a tapping batch; D0/d = 3
+# jams early, 4 and 5 run about 1 s, 6 empties in 0.6 s. `vtap validate` runs 8 seeds (quick; fewer cannot resolve
+# the check while D0/d = 4 keeps flowing, see vtap_hourglass.validation) or 20 (full). Results: docs/hourglass.md.
 name: clogging
 description: Clogging probability over seeds, D0/d = 3-6, 600 grains of 4 mm glass, at most 1 s of flow per run.
 seed: 1

@@ -21,9 +21,10 @@ from vtap_validate.comparison import Expectation, at_least, compare
 from vtap_validate.registry import FULL, QUICK, Check, Context, Outcome
 from vtap_validate.run_cache import engine_version
 
-# Clogging seeds: with D0/d = 4 not jamming within the 600-grain fill (Zuriguel et al. 2005: its mean avalanche
-# runs to thousands of grains in 3-D), the pooled Wilson intervals can only part from 6 seeds per orifice on
-# (3/6 vs 0/6 overlap; 6/12 vs 0/12 part by 0.01); 8 leave room for one stray run (8/16 vs 0/16 part by 0.09).
+# Clogging seeds: with D0/d = 4 not jamming within the ~320 grains a run lets through (Zuriguel et al. 2005: the
+# mean avalanche grows steeply towards D0/d ~ 4.9), the pooled Wilson intervals can only part from 6 seeds per
+# orifice on (3/6 vs 0/6 overlap; 6/12 vs 0/12 part by 0.01); 8 leave room for one stray run (8/16 vs 0/16 part by
+# 0.09).
 SERIES = {QUICK: {"sweep": ("orifice_sweep", 1), "clogging": ("clogging", 8)},
           FULL: {"sweep": ("orifice_sweep_full", 1), "clogging": ("clogging", 20)}}
 
