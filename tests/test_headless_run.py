@@ -94,15 +94,16 @@ def test_the_program_reads_the_bed_at_the_end_of_the_rest_when_it_is_still():
 
 
 def test_the_headless_pour_reports_its_progress_until_the_bed_settles():
-    # progress(sim time since the pour started, kinetic energy per grain) after every batch of steps: what
-    # vtap validate's status lines during a long pour are made of
+    # progress(sim time since the pour started, kinetic energy per grain, fastest grain) after every batch of
+    # steps: what vtap validate's status lines during a long pour are made of
     from vtap_bringup.headless_run import pour
     from vtap_sim.experiment import Experiment
 
     exp = Experiment(vtap_scenario.load_file(REPO / "scenarios" / "tiny.yaml"), threads=1)
     calls = []
-    finished = pour(exp, progress=lambda t, ke: calls.append((t, ke)))
+    finished = pour(exp, progress=lambda t, ke, v: calls.append((t, ke, v)))
     assert finished.settled and len(calls) > 1
-    times = [t for t, _ in calls]
+    times = [t for t, _, _ in calls]
     assert times == sorted(times) and 0.0 < times[0] and times[-1] <= finished.state.time_s
-    assert all(ke >= 0.0 for _, ke in calls)
+    assert all(ke >= 0.0 and v >= 0.0 for _, ke, v in calls)
+    assert calls[0][2] > calls[-1][2]  # the grains fall, then come to rest

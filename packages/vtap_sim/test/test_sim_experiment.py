@@ -140,3 +140,19 @@ def test_settle_waits_until_the_grains_have_landed_and_stayed_quiet():
     assert abs(new_later.bed_height_m - new_state.bed_height_m) < 1e-6
     assert abs(new_later.bulk_packing_fraction - new_state.bulk_packing_fraction) < 1e-4
     assert new_later.max_speed_mps < 0.05
+
+
+def test_a_pour_that_gives_up_says_which_settle_criterion_was_not_met():
+    # the bed is still on average (kinetic energy below its threshold) while a grain moves faster than a
+    # max_speed_mps no real bed gets below: the message names both figures, their fields and which one failed
+    settle = {**TINY["fill"]["settle"], "max_speed_mps": 1e-9, "max_time_s": 0.2}
+    exp = Experiment(scenario(fill={**TINY["fill"], "count": 50, "settle": settle}), threads=1)
+    exp.start_pour()
+    events = []
+    while exp.mode == POURING:
+        events += exp.advance(3000).events
+    end = events[-1]
+    assert isinstance(end, PourFinished) and not end.settled
+    assert "not settled after 0.2" in end.message and "(settle.max_time_s)" in end.message, end.message
+    assert "(settle.kinetic_energy_per_grain_j 1e-09 J: met)" in end.message, end.message
+    assert "(settle.max_speed_mps 1e-09 m/s: not met)" in end.message, end.message

@@ -236,8 +236,12 @@ class Experiment:
                        f"since {p.quiet_since_s:.4g} s")
             self._finish_pour(True, message, result)
         elif elapsed >= p.max_time_s:
-            message = (f"not settled after {elapsed:.4g} s (settle.max_time_s): kinetic energy per grain {ke:.3g} J, "
-                       f"threshold {p.settle_ke_per_grain_j:.3g} J")
+            # each criterion with its threshold: a bed can be still on average while one grain keeps rattling
+            verdict = {True: "met", False: "not met"}
+            message = (f"not settled after {elapsed:.4g} s (settle.max_time_s): kinetic energy per grain {ke:.3g} J "
+                       f"(settle.kinetic_energy_per_grain_j {p.settle_ke_per_grain_j:.3g} J: "
+                       f"{verdict[ke < p.settle_ke_per_grain_j]}), fastest grain {speed:.3g} m/s "
+                       f"(settle.max_speed_mps {p.max_speed_mps:.3g} m/s: {verdict[speed < p.max_speed_mps]})")
             self._finish_pour(False, message, result)
 
     def _finish_pour(self, settled: bool, message: str, result: AdvanceResult) -> None:
@@ -246,11 +250,13 @@ class Experiment:
         self.tap_index = 0
         result.events.append(PourFinished(settled=settled, message=message, state=self.measure(0)))
 
-    def pour_progress(self) -> tuple[float, float]:
-        """(sim time since the pour started [s], kinetic energy per grain [J])."""
+    def pour_progress(self) -> tuple[float, float, float]:
+        """(sim time since the pour started [s], kinetic energy per grain [J], speed of the fastest grain [m/s]):
+        the figures the settle test compares with settle.kinetic_energy_per_grain_j and settle.max_speed_mps."""
         p = self._pour
         n = max(1, self.world.n_particles)
-        return (self.time_s - p.start_time_s if p else 0.0, float(self.world.kinetic_energy_j()) / n)
+        return (self.time_s - p.start_time_s if p else 0.0, float(self.world.kinetic_energy_j()) / n,
+                float(self.world.max_speed_mps()))
 
     def _advance_program(self, max_steps: int, until_s: Optional[float], result: AdvanceResult) -> None:
         q = self.plate

@@ -443,7 +443,7 @@ class SimulationNode(Node):
                 exp = self._experiment
                 if exp is None or exp.mode != POURING:
                     break
-                elapsed, ke = exp.pour_progress()
+                _, ke, _ = exp.pour_progress()
                 feedback = Pour.Feedback(phase="falling", inserted=exp.world.n_particles,
                                          total=exp.world.n_particles, kinetic_energy_j=ke * exp.world.n_particles,
                                          sim_time_s=exp.time_s)
