@@ -11,10 +11,10 @@ R = 1e-3
 G = 9.81
 
 
-def make_world(restitution=0.5, friction=0.5, gravity=(0.0, 0.0, -G), model="hertz_mindlin"):
+def make_world(restitution=0.5, friction=0.5, gravity=(0.0, 0.0, -G), model="hertz_mindlin", rolling_friction=0.0):
     w = ve.World(contact_model=model, gravity_mps2=gravity, seed=1, threads=1)
     m = w.add_material(density_kgpm3=2500.0, youngs_modulus_pa=1e8, poisson_ratio=0.3, restitution=restitution,
-                       friction=friction)
+                       friction=friction, rolling_friction=rolling_friction)
     return w, m
 
 
@@ -98,6 +98,39 @@ def test_sliding_down_incline(model):
     assert a == pytest.approx(G * (math.sin(th) - mu * math.cos(th)), rel=0.01)
     # sliding: the spin grows at 5 mu g cos(theta) / (2 r) (friction torque over I), slower than rolling would need
     assert (-spins[-1] * R) < 0.9 * speeds[-1]
+
+
+def rolling_speeds(mu_r, model="hertz_mindlin", v0=0.1):
+    """A grain set rolling without slip along a flat floor (+x at v0, spin v0 / r about +y); its speed every ms."""
+    w, m = make_world(model=model, rolling_friction=mu_r)
+    w.add_plane(point_m=(0, 0, 0), normal=(0, 0, 1), material=m)
+    w.add_sphere((0.0, 0.0, R * 0.99999), R, material=m, velocity_mps=(v0, 0.0, 0.0),
+                 angular_velocity_radps=(0.0, v0 / R, 0.0))
+    w.dt_s = 0.5 * w.critical_dt_s()
+    w.step(int(0.005 / w.dt_s))  # let the contact's normal and tangential springs settle
+    times, speeds = [], []
+    for _ in range(40):
+        w.step(int(0.001 / w.dt_s))
+        times.append(w.time_s)
+        speeds.append(float(w.velocities[0, 0]))
+    return np.array(times), np.array(speeds)
+
+
+# Rolling resistance (model A, |M| = mu_r r F_n against the rolling): with the no-slip constraint the grain slows
+# at a = 5/7 mu_r g (m a = F_t, I a / r = -F_t r - mu_r r m g). Without it nothing dissipates a rolling grain: the
+# normal overlap is steady (no normal damping) and the contact point sticks (no sliding), so it keeps its speed.
+# That is why fines wedged between a coarse grain and the wall of a tri-modal bed roll to and fro for seconds at
+# ~0.1 m/s with their energy constant to 1e-5 (a groove is a pendulum track; measured in session 15). Tolerance:
+# 0.5 % on the slope (the static overlap, ~1e-4 r, shortens the lever arm; both laws come within 3e-5); without
+# rolling resistance the speed changes by less than 1e-4 of itself over the 40 ms (measured: < 1e-11).
+@pytest.mark.parametrize("model", ["hertz_mindlin", "linear"])
+def test_rolling_resistance_slows_a_rolling_grain_at_five_sevenths_mu_r_g(model):
+    mu_r = 0.01
+    times, speeds = rolling_speeds(mu_r, model)
+    a = np.polyfit(times, speeds, 1)[0]
+    assert a == pytest.approx(-5.0 / 7.0 * mu_r * G, rel=0.005)
+    _, free = rolling_speeds(0.0, model)
+    assert np.ptp(free) < 1e-4 * free[0] and free[0] == pytest.approx(0.1, rel=1e-3)
 
 
 # Flux plane: every grain falling through z = 0 is counted once with its mass; a grain thrown back up through the
