@@ -338,7 +338,8 @@ def test_the_blend_check_compares_the_blends_it_got_in_one_batch(tmp_path):
         def run_many(self, scenarios, require=()):
             self.calls.append([s.name for s in scenarios])
             return [{"error": "BlowUpError: overlap"} if s.name == "blend_70_20_10_broad" else
-                    {"pour": {"particle_count": 100, "bulk_packing_fraction": 0.6},
+                    {"pour": {"particle_count": 100, "bulk_packing_fraction": 0.6,
+                              "message": f"settled after 0.{len(s.name)} s of sim time"},
                      "taps": {"bulk_packing_fraction": [0.6, tapped[s.name]]}} for s in scenarios]
 
     ctx = Context(mode=QUICK, cache=Batch(), scenarios_dir=REPO / "scenarios", out_dir=tmp_path)
@@ -349,6 +350,7 @@ def test_the_blend_check_compares_the_blends_it_got_in_one_batch(tmp_path):
     assert by_name["tapped packing, 58:28:14 minus monomodal"].passed
     assert not by_name["tapped packing, broad minus narrow 70:20:10"].passed  # the broad blend's run failed
     assert any("FAILED: BlowUpError" in cell for row in outcome.tables[0][2] for cell in row)
+    assert "monomodal 4 mm pour: settled after 0.15 s of sim time" in outcome.notes  # how each pour ended
 
 
 def test_the_long_programs_are_the_same_paired_beds_tapped_ten_times_longer(tmp_path):

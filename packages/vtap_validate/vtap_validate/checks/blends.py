@@ -7,6 +7,14 @@ scenarios: they are scaled already). The scenarios use E = 2e7 Pa and an overlap
 with 5e6 Pa and the default 10 % guard the engine stopped the tri-modal pours within milliseconds (a 7 mm grain
 landing on a 1 mm one overlaps it by more than 10 % of the smaller radius), and a run the engine stops has no figure
 (its comparisons fail, the reason is in the table).
+
+How each pour ended is listed with the table. The tri-modal pours tend to stop at settle.max_time_s (3 s) rather
+than settle, with a kinetic energy per grain far below the threshold: what keeps them going is settle.max_speed_mps.
+Measured in session 15 (the 70:20:10 narrow pour followed grain by grain from 0.7 s): the fastest grains are 1 mm
+fines wedged between a coarse grain and the wall (or two coarse grains), rolling to and fro along the groove at
+~0.1 m/s with their energy constant to 1e-5: without rolling resistance (these materials have none) nothing
+dissipates a grain that rolls without slipping at steady overlaps (engine/tests/python/test_world_motion.py). The
+skeleton is at rest; the beds are read as they are.
 """
 from __future__ import annotations
 
@@ -33,6 +41,7 @@ def run(ctx: Context) -> Outcome:
             rows.append((label, name, "", "FAILED: " + run_error(rec).split(";")[0], "n/a"))
             continue
         phi[name] = rec["taps"]["bulk_packing_fraction"][-1]
+        outcome.notes.append(f"{label} pour: {rec['pour']['message']}")
         rows.append((label, name, f"{rec['pour']['particle_count']}", f"{rec['pour']['bulk_packing_fraction']:.4f}",
                      f"{phi[name]:.4f}"))
     for better, worse, what in (("blend_70_20_10_narrow", "blend_58_28_14_narrow", "70:20:10 minus 58:28:14"),
