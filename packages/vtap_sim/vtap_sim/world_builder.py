@@ -13,7 +13,7 @@ Errors are vtap_scenario.FieldError naming the scenario field to change (fill.co
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any, Dict, Optional
+from typing import Any, Dict, Optional, Tuple
 
 import numpy as np
 
@@ -80,10 +80,10 @@ def add_materials(world: Any, materials: Dict[str, Any]) -> Dict[str, int]:
     return ids
 
 
-def plan_fill(scenario: Scenario, fill: Optional[Fill] = None, psd: Optional[Psd] = None) -> FillPlan:
-    """Sample the fill's grains from the PSD (scenario.fill_seed) and place them without overlap in its column.
-
-    fill / psd override the scenario's sections (the Pour action's fill_yaml / psd_yaml)."""
+def sample_fill(scenario: Scenario, fill: Optional[Fill] = None,
+                psd: Optional[Psd] = None) -> Tuple[np.ndarray, np.ndarray]:
+    """The fill's grain diameters (m) as the pour samples them (scenario.fill_seed), and each grain's PSD class
+    (mode or sieve class): what a bed is made of, before any placement."""
     ve = _engine()
     fill = fill or scenario.fill
     psd = psd or scenario.psd
@@ -91,13 +91,22 @@ def plan_fill(scenario: Scenario, fill: Optional[Fill] = None, psd: Optional[Psd
         raise FieldError("fill.material", fill.material, "a key of materials: " + ", ".join(scenario.materials))
     seed = int(scenario.seed + fill.seed_offset)
     distribution = ve.psd.from_dict(psd.to_dict())
-    density = scenario.materials[fill.material].density_kgpm3
     if fill.count is not None:
-        diameters = distribution.sample_diameters_m(count=int(fill.count), seed=seed)
-        amount_field, amount = "fill.count", fill.count
-    else:
-        diameters = distribution.sample_diameters_m(mass_kg=float(fill.mass_kg), density_kgpm3=density, seed=seed)
-        amount_field, amount = "fill.mass_kg", fill.mass_kg
+        return distribution.sample_diameters_m(count=int(fill.count), seed=seed, return_classes=True)
+    density = scenario.materials[fill.material].density_kgpm3
+    return distribution.sample_diameters_m(mass_kg=float(fill.mass_kg), density_kgpm3=density, seed=seed,
+                                           return_classes=True)
+
+
+def plan_fill(scenario: Scenario, fill: Optional[Fill] = None, psd: Optional[Psd] = None) -> FillPlan:
+    """Sample the fill's grains from the PSD (scenario.fill_seed) and place them without overlap in its column.
+
+    fill / psd override the scenario's sections (the Pour action's fill_yaml / psd_yaml)."""
+    ve = _engine()
+    fill = fill or scenario.fill
+    diameters, _ = sample_fill(scenario, fill, psd)
+    seed = int(scenario.seed + fill.seed_offset)  # the sampling's seed, mixed for the placement below
+    amount_field, amount = ("fill.count", fill.count) if fill.count is not None else ("fill.mass_kg", fill.mass_kg)
     radii = 0.5 * np.asarray(diameters, dtype=np.float64)
     if radii.size == 0:
         raise FieldError(amount_field, amount, "enough for at least one grain")

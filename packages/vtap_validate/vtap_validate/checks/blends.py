@@ -15,6 +15,10 @@ fines wedged between a coarse grain and the wall (or two coarse grains), rolling
 ~0.1 m/s with their energy constant to 1e-5: without rolling resistance (these materials have none) nothing
 dissipates a grain that rolls without slipping at steady overlaps (engine/tests/python/test_world_motion.py). The
 skeleton is at rest; the beds are read as they are.
+
+The table gives each bed's composition as sampled: the pour draws grains from the mixture one by one until the fill
+mass is reached, so a 30 g bed with ~50 coarse grains holds its modes' mass fractions only to about +-0.1 (one
+coarse grain is 1.3 % of the mass). A comparison of two blends is then also a comparison of two draws.
 """
 from __future__ import annotations
 
@@ -34,21 +38,25 @@ def run(ctx: Context) -> Outcome:
     outcome = Outcome()
     phi = {}
     rows = []
-    records = ctx.cache.run_many([ctx.scenario(name) for name, _ in BLENDS])  # side by side with --jobs
-    for (name, label), rec in zip(BLENDS, records, strict=True):
+    scenarios = [ctx.scenario(name) for name, _ in BLENDS]
+    records = ctx.cache.run_many(scenarios)  # side by side with --jobs
+    for (name, label), scenario, rec in zip(BLENDS, scenarios, records, strict=True):
         if run_error(rec):  # a blend the engine stopped: no figure (its comparisons fail), the reason in the table
             phi[name] = math.nan
-            rows.append((label, name, "", "FAILED: " + run_error(rec).split(";")[0], "n/a"))
+            rows.append((label, name, "", sampled_mass_fractions(scenario), "FAILED: " + run_error(rec).split(";")[0],
+                         "n/a"))
             continue
         phi[name] = rec["taps"]["bulk_packing_fraction"][-1]
         outcome.notes.append(f"{label} pour: {rec['pour']['message']}")
-        rows.append((label, name, f"{rec['pour']['particle_count']}", f"{rec['pour']['bulk_packing_fraction']:.4f}",
-                     f"{phi[name]:.4f}"))
+        rows.append((label, name, f"{rec['pour']['particle_count']}", sampled_mass_fractions(scenario),
+                     f"{rec['pour']['bulk_packing_fraction']:.4f}", f"{phi[name]:.4f}"))
     for better, worse, what in (("blend_70_20_10_narrow", "blend_58_28_14_narrow", "70:20:10 minus 58:28:14"),
                                 ("blend_70_20_10_broad", "blend_70_20_10_narrow", "broad minus narrow 70:20:10"),
                                 ("blend_58_28_14_narrow", "blend_monomodal", "58:28:14 minus monomodal")):
         outcome.comparisons.append(compare(f"tapped packing, {what}", phi[better] - phi[worse], at_least(0.0, PAPER)))
-    outcome.tables.append(("Blends: bulk packing fraction", ("blend", "scenario", "grains", "poured", "tapped"), rows))
+    outcome.tables.append(("Blends: bulk packing fraction",
+                           ("blend", "scenario", "grains", "mass fractions as sampled (declared)", "poured", "tapped"),
+                           rows))
     fig, ax = plotting.figure(6.0, 3.6)
     ax.bar(range(len(BLENDS)), [0.0 if math.isnan(phi[n]) else phi[n] for n, _ in BLENDS], color="tab:blue")
     ax.set_xticks(range(len(BLENDS)), [lbl for _, lbl in BLENDS], fontsize=8)
@@ -57,6 +65,18 @@ def run(ctx: Context) -> Outcome:
     ax.set_title("Blends (scaled size ratio 7:2.5:1)")
     outcome.plots.append(plotting.save(fig, ctx.out_dir / "blends.png"))
     return outcome
+
+
+def sampled_mass_fractions(scenario) -> str:
+    """The bed's mass fraction per PSD mode as its pour samples it, with the declared ones (a multimodal PSD)."""
+    import numpy as np
+    from vtap_sim.world_builder import sample_fill
+
+    diameters, classes = sample_fill(scenario)
+    mass = np.bincount(classes, weights=np.asarray(diameters) ** 3)
+    sampled = ":".join(f"{m:.3f}" for m in mass / mass.sum())
+    declared = scenario.psd.to_dict().get("mass_fractions")
+    return sampled if not declared else sampled + " (" + ":".join(f"{f / sum(declared):.2f}" for f in declared) + ")"
 
 
 CHECK = Check("blends", "Tri-modal blends: 70:20:10 vs 58:28:14, broad vs narrow, vs monomodal", (QUICK, FULL), run,
