@@ -21,11 +21,14 @@
 # step is 4^-0.4 = 0.57x as long (2.53 -> 1.45 us here, critical_fraction 1.0), so a run takes ~1.7x the steps
 # and the wall time of before. The blend_* scenarios all use this material, so they stay comparable.
 #
-# What to expect: not yet run at this size with the stiffer material (tens of minutes each on one core; the sweep's
-# 20 g points took 7-51 min). The paper expects 70:20:10 above 58:28:14, broad above narrow fractions and every
-# blend above the monomodal reference blend_monomodal (vtap validate's blends check compares them); the scaled sweep
-# (20 g in a 30 mm cylinder, 8 Hz) found 58:28:14 densest and broad vs narrow within +-1 % of the read density
-# (docs/sweeps.md), so the first two may well not hold at this 7:2.5:1 size ratio.
+# What to expect: measured 2026-12-23 with vtap validate (one thread, beside other runs): 3438 grains sampled as
+# 0.615:0.252:0.133 by mass; bulk packing 0.6747 poured, 0.7018 after 4 taps; 78 min.
+# The pour stops at settle.max_time_s (3 s), not settled. Followed grain by grain for the narrow 70:20:10 bed: 1 mm
+# fines wedged between a coarse grain and the wall roll to and fro undamped (no rolling resistance), while the
+# packing is final by ~0.4 s (apparent 0.6130, bulk 0.7037 at 0.4 s and at 3 s). The paper expects 70:20:10 above
+# 58:28:14, broad above narrow fractions and every blend above the monomodal reference blend_monomodal (vtap
+# validate's blends check compares them; docs/validation.md); a 30 g bed holds its modes' mass fractions only to
+# about +-0.1 (~50 coarse grains), so each comparison is also one of two draws.
 name: blend_58_28_14_narrow
 description: >-
   Blend (scaled): Farris's 58:28:14 tri-modal mass ratio, narrow fractions; sizes 7 / 2.5 / 1 mm in a 36 mm cylinder, 4 taps at 3 mm / 4 Hz.
