@@ -92,6 +92,7 @@ class Distribution:
         density_kgpm3: float | None = None,
         seed: int = 0,
         return_classes: bool = False,
+        per_class: bool = False,
     ) -> np.ndarray | tuple[np.ndarray, np.ndarray]:
         """Draw diameters (m), either `count` grains or grains totalling `mass_kg` at `density_kgpm3`.
 
@@ -99,7 +100,16 @@ class Distribution:
         mass_kg by more than half of that grain (it is not kept), so the total is within about half a grain of the
         target. With return_classes=True also returns the class (mode / sieve class) index of each grain (int32),
         e.g. as the species of a multimodal mix.
+
+        Grains are drawn from the mixture one by one, so a small sample holds the classes' fractions only up to its
+        sampling noise (30 g of a 7 / 2.5 / 1 mm 70:20:10 mix has ~50 coarse grains: +-0.1 on the coarse fraction).
+        per_class=True draws each class on its own instead: by mass, class k gets mass_kg * mass_fractions[k]
+        (each within half of one of its grains); by count, count * number_fractions[k] rounded so that the counts
+        add up to count (largest remainders). The grains are then shuffled (seeded), so the order in which they are
+        placed mixes the classes as a draw from the mixture does.
         """
+        if per_class and self.num_classes > 1:
+            return self._sample_per_class(count, mass_kg, density_kgpm3, seed, return_classes)
         if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0 or seed >= 2**64:
             raise ValueError(f"seed = {seed!r}; allowed: an integer in [0, 2**64)")
         if (count is None) == (mass_kg is None):
@@ -116,6 +126,43 @@ class Distribution:
                 raise ValueError("density_kgpm3 = None; allowed: a density > 0 (kg/m^3) when sampling by mass_kg")
             diameters, classes = self._core.sample_mass(float(mass_kg), float(density_kgpm3), int(seed))
         return (diameters, classes) if return_classes else diameters
+
+    def class_distribution(self, k: int) -> "Distribution":
+        """Class k alone (a mode, a sieve class) as a distribution of its own; a one-class kind is its class 0."""
+        if k != 0:
+            raise ValueError(f"class = {k!r}; allowed: 0 ({self.kind} has one class)")
+        return self
+
+    def _sample_per_class(self, count: int | None, mass_kg: float | None, density_kgpm3: float | None, seed: int,
+                          return_classes: bool) -> np.ndarray | tuple[np.ndarray, np.ndarray]:
+        if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0 or seed >= 2**64:
+            raise ValueError(f"seed = {seed!r}; allowed: an integer in [0, 2**64)")
+        if (count is None) == (mass_kg is None):
+            raise ValueError(f"count = {count!r}, mass_kg = {mass_kg!r}; allowed: exactly one of count or mass_kg")
+        classes = range(self.num_classes)
+        if count is not None:
+            if isinstance(count, bool) or not isinstance(count, (int, np.integer)) or count < 0:
+                raise ValueError(f"count = {count!r}; allowed: an integer >= 0")
+            exact = int(count) * self.number_fractions
+            counts = np.floor(exact).astype(np.int64)
+            counts[np.argsort(counts - exact, kind="stable")[: int(count) - int(counts.sum())]] += 1
+        # each class its own stream of random numbers (golden-ratio mixing of the seed), the shuffle another
+        parts = []
+        for k in classes:
+            class_seed = (int(seed) * 0x9E3779B97F4A7C15 + k + 1) % 2**64
+            sub = self.class_distribution(k)
+            if count is not None:
+                d = sub.sample_diameters_m(count=int(counts[k]), seed=class_seed)
+            elif self.mass_fractions[k] > 0.0:
+                d = sub.sample_diameters_m(mass_kg=float(mass_kg) * float(self.mass_fractions[k]),
+                                           density_kgpm3=density_kgpm3, seed=class_seed)
+            else:
+                d = np.empty(0)
+            parts.append(np.asarray(d, dtype=np.float64))
+        diameters = np.concatenate(parts)
+        labels = np.concatenate([np.full(part.size, k, dtype=np.int32) for k, part in zip(classes, parts, strict=True)])
+        order = np.random.default_rng(int(seed)).permutation(diameters.size)
+        return (diameters[order], labels[order]) if return_classes else diameters[order]
 
     # ---- serialisation -------------------------------------------------------------------------------------
     def to_dict(self) -> dict[str, Any]:
@@ -199,6 +246,13 @@ class Multimodal(Distribution):
         self._core = _core.ParticleSizeDistribution.multimodal(self.diameters_m, self.mass_fractions_given,
                                                                self.relative_std or [])
 
+    def class_distribution(self, k: int) -> "Multimodal":
+        """Mode k alone (its diameter and spread)."""
+        if isinstance(k, bool) or not isinstance(k, (int, np.integer)) or not 0 <= k < len(self.diameters_m):
+            raise ValueError(f"class = {k!r}; allowed: a mode index in [0, {len(self.diameters_m)})")
+        spread = None if self.relative_std is None else [self.relative_std[k]]
+        return Multimodal(diameters_m=[self.diameters_m[k]], mass_fractions=[1.0], relative_std=spread)
+
     def to_dict(self) -> dict[str, Any]:
         out: dict[str, Any] = {"kind": self.kind, "diameters_m": list(self.diameters_m),
                                "mass_fractions": list(self.mass_fractions_given)}
@@ -218,6 +272,12 @@ class SieveTable(Distribution):
         self.edges_m = _float_list("edges_m", edges_m)
         self.mass_fractions_given = _float_list("mass_fractions", mass_fractions)
         self._core = _core.ParticleSizeDistribution.sieve(self.edges_m, self.mass_fractions_given)
+
+    def class_distribution(self, k: int) -> "SieveTable":
+        """Sieve class k alone: [edges_m[k], edges_m[k+1])."""
+        if isinstance(k, bool) or not isinstance(k, (int, np.integer)) or not 0 <= k < len(self.edges_m) - 1:
+            raise ValueError(f"class = {k!r}; allowed: a class index in [0, {len(self.edges_m) - 1})")
+        return SieveTable(edges_m=self.edges_m[k:k + 2], mass_fractions=[1.0])
 
     def to_dict(self) -> dict[str, Any]:
         return {"kind": self.kind, "edges_m": list(self.edges_m), "mass_fractions": list(self.mass_fractions_given)}

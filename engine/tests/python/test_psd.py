@@ -33,6 +33,48 @@ def test_sampling_by_mass_and_determinism():
     assert not np.array_equal(d, mix.sample_diameters_m(mass_kg=0.01, density_kgpm3=density, seed=6))
 
 
+# A 30 g bed of the scaled 70:20:10 blend (7 / 2.5 / 1 mm, broad modes) has ~50 coarse grains: drawn from the
+# mixture its coarse mass fraction is 0.70 +- ~0.1 (the blends of docs/validation.md: 0.682 and 0.776). Drawn per
+# class, every class is within half of its own largest grain of its share (the stopping rule, class by class).
+@pytest.mark.parametrize("mix", [
+    psd.Multimodal(diameters_m=[7e-3, 2.5e-3, 1e-3], mass_fractions=[0.7, 0.2, 0.1], relative_std=0.15),
+    psd.SieveTable(edges_m=[0.5e-3, 1.5e-3, 3e-3, 8e-3], mass_fractions=[0.1, 0.2, 0.7]),
+], ids=["multimodal", "sieve"])
+def test_per_class_sampling_holds_the_mass_fractions_of_a_small_sample(mix):
+    density, mass_kg = 2500.0, 0.03
+    grain = [density * math.pi / 6 * mix.class_distribution(k).max_diameter_m ** 3 for k in range(3)]
+    worst_mixture = 0.0
+    for seed in range(1, 9):
+        d, cls = mix.sample_diameters_m(mass_kg=mass_kg, density_kgpm3=density, seed=seed, return_classes=True,
+                                        per_class=True)
+        mass = density * math.pi / 6 * np.bincount(cls, weights=d ** 3, minlength=3)
+        assert np.all(np.abs(mass - mass_kg * mix.mass_fractions) <= 0.5 * np.array(grain)), (seed, mass)
+        for k in range(3):  # each grain is of the class it is labelled with
+            sub = mix.class_distribution(k)
+            assert np.all((d[cls == k] >= sub.min_diameter_m) & (d[cls == k] <= sub.max_diameter_m))
+        assert np.any(np.diff(cls) != 0) and not np.all(np.diff(cls) >= 0)  # shuffled, not in class order
+        again = mix.sample_diameters_m(mass_kg=mass_kg, density_kgpm3=density, seed=seed, per_class=True)
+        np.testing.assert_array_equal(d, again)  # deterministic for a seed
+        d0, c0 = mix.sample_diameters_m(mass_kg=mass_kg, density_kgpm3=density, seed=seed, return_classes=True)
+        m0 = np.bincount(c0, weights=d0 ** 3, minlength=3)
+        worst_mixture = max(worst_mixture, abs(m0[0] / m0.sum() - mix.mass_fractions[0]))
+    if isinstance(mix, psd.Multimodal):  # 50 coarse grains drawn from the mixture are as far off as said above
+        assert worst_mixture > 0.03
+
+
+def test_per_class_sampling_by_count_splits_the_count_by_number_fraction():
+    mix = psd.Multimodal(diameters_m=[7e-3, 2.5e-3, 1e-3], mass_fractions=[0.7, 0.2, 0.1])
+    d, cls = mix.sample_diameters_m(count=1001, seed=4, return_classes=True, per_class=True)
+    counts = np.bincount(cls, minlength=3)
+    assert counts.sum() == 1001 == d.size
+    assert np.all(np.abs(counts - 1001 * mix.number_fractions) < 1.0)
+    one = psd.Uniform(min_m=1e-3, max_m=2e-3)  # one class: the same as the plain draw
+    np.testing.assert_array_equal(one.sample_diameters_m(count=50, seed=2, per_class=True),
+                                  one.sample_diameters_m(count=50, seed=2))
+    with pytest.raises(ValueError, match="class = 3"):
+        mix.class_distribution(3)
+
+
 @pytest.mark.parametrize("dist", [
     psd.NormalTruncated(mean_m=2e-3, std_m=0.4e-3, min_m=1.2e-3, max_m=2.8e-3),
     psd.Uniform(min_m=2e-3, max_m=6e-3),
