@@ -327,3 +327,25 @@ def test_validation_checks_on_known_summaries(tmp_path):
     assert avalanche_note(runs[4:7] + runs[9:11]).endswith("D0/d 3: 20, 21, 22; D0/d 6: >= 600, >= 600")
     for r in (c_res, steady, clog):
         assert pathlib.Path(r.plot_path).stat().st_size > 0 and r.source and r.tolerance
+
+
+def test_rekey_series_moves_a_validation_run_written_before_the_new_fields(tmp_path):
+    from vtap_hourglass.validation import rekey_series, series_directory
+
+    clogging = load_hourglass(REPO / "scenarios" / "hourglass" / "clogging.yaml")
+    point = clogging.sweep_points()[0].with_seed(2)
+    old_text = "".join(line for line in point.to_yaml().splitlines(keepends=True)
+                       if line.strip() not in ("sampling: mixture", "speed_quantile: 1.0"))
+    assert old_text != point.to_yaml() and load_hourglass(old_text) == point
+    old_run = tmp_path / "hourglass" / "clogging-0123456789abcdef" / point.name / "seed_2"
+    old_run.mkdir(parents=True)
+    (old_run / "scenario.yaml").write_text(old_text)
+    (old_run / "summary.yaml").write_text("seed: 2\n")
+    wrong = tmp_path / "hourglass" / "clogging-fedcba9876543210" / point.name / "seed_3"  # its seed is 2: not moved
+    wrong.mkdir(parents=True)
+    (wrong / "scenario.yaml").write_text(old_text)
+    moved = rekey_series(tmp_path, REPO / "scenarios")
+    new_run = series_directory(tmp_path, "clogging", clogging) / point.name / "seed_2"
+    assert moved == [(old_run, new_run)]
+    assert (new_run / "scenario.yaml").read_text() == point.to_yaml() and (new_run / "summary.yaml").is_file()
+    assert not old_run.parent.parent.exists() and (wrong / "scenario.yaml").is_file()

@@ -455,3 +455,29 @@ def test_a_long_pour_prints_a_status_line_at_most_every_so_often():
     for t in (0.1, 0.2, 0.3):
         status(t, 1e-9, 0.0)
     assert quiet.getvalue() == ""  # within the hour: nothing yet
+
+
+def _without_new_fields(normal_form: str) -> str:
+    """A normal form as the schema wrote it before fill.sampling and fill.settle.speed_quantile existed."""
+    return "".join(line for line in normal_form.splitlines(keepends=True)
+                   if line.strip() not in ("sampling: mixture", "speed_quantile: 1.0"))
+
+
+def test_rekey_moves_the_records_a_defaulted_new_field_left_under_old_keys(tmp_path):
+    import hashlib
+    import json
+
+    from vtap_validate.run_cache import RunCache, engine_version, rekey
+
+    s = vtap_scenario.load_file(REPO / "scenarios" / "tiny.yaml")
+    old_text = _without_new_fields(s.to_yaml())
+    assert old_text != s.to_yaml() and vtap_scenario.load_text(old_text) == s  # the defaults fill them in
+    old_key = hashlib.sha256((old_text + "\nengine " + engine_version()).encode()).hexdigest()[:16]
+    (tmp_path / f"tiny-{old_key}.json").write_text(json.dumps(
+        {"scenario": "tiny", "engine_version": engine_version(), "scenario_yaml": old_text, "wall_time_s": 1.0}))
+    (tmp_path / "tiny-0000000000000000.json").write_text(json.dumps(  # another engine's: not this code's run
+        {"scenario": "tiny", "engine_version": "0.0.0+other", "scenario_yaml": old_text}))
+    assert rekey(tmp_path) == [(f"tiny-{old_key}.json", RunCache(tmp_path).path_for(s).name)]
+    record = RunCache(tmp_path).cached(s)
+    assert record is not None and record["scenario_yaml"] == s.to_yaml() and record["wall_time_s"] == 1.0
+    assert (tmp_path / "tiny-0000000000000000.json").is_file() and rekey(tmp_path) == []

@@ -34,11 +34,12 @@ class World(_core.World):
 
     def insert_psd(self, spec: Any, count: int | None = None, mass_kg: float | None = None, *, material: int,
                    region: _insertion.CylinderRegion | _insertion.BoxRegion, species: int | str = 0,
-                   seed: int | None = None, min_gap_m: float = 0.0) -> np.ndarray:
+                   seed: int | None = None, min_gap_m: float = 0.0, per_class: bool = False) -> np.ndarray:
         """Sample grains from a size distribution and place them without overlap in `region`.
 
         spec: a vtap_engine.psd distribution; give exactly one of count or mass_kg (mass at the material's density).
         species: an int for every grain, or "classes" to use the distribution's class (mode) index per grain.
+        per_class: each class drawn to its own share (psd.Distribution.sample_diameters_m) instead of from the mix.
         seed: None draws seeds from the world's RNG (reproducible for a given World seed, and saved in checkpoints).
         Returns the indices (int64) of the new grains.
         """
@@ -55,10 +56,10 @@ class World(_core.World):
         if by_class and species != "classes":
             raise ValueError(f"species = {species!r}; allowed: an int or 'classes'")
         if count is not None:
-            drawn = spec.sample_diameters_m(count=count, seed=sample_seed, return_classes=True)
+            drawn = spec.sample_diameters_m(count=count, seed=sample_seed, return_classes=True, per_class=per_class)
         else:
             drawn = spec.sample_diameters_m(mass_kg=mass_kg, density_kgpm3=density, seed=sample_seed,
-                                            return_classes=True)
+                                            return_classes=True, per_class=per_class)
         diameters, classes = drawn
         radii = 0.5 * np.asarray(diameters, dtype=np.float64)
         if radii.size == 0:

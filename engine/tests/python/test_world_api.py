@@ -55,6 +55,18 @@ def test_insert_psd_by_mass_with_class_species():
         w.insert_psd(spec, count=3, material=m, region=insertion.CylinderRegion(0.01, 0.06, 0.09), species="big")
 
 
+def test_insert_psd_per_class_gives_each_class_its_share_of_the_mass():
+    # 8 g of 2 mm and 1 mm grains, 50:50 by mass: each class within half of one of its grains of 4 g
+    spec = psd.Multimodal(diameters_m=[2e-3, 1e-3], mass_fractions=[50, 50])
+    w, m = world()
+    w.insert_psd(spec, mass_kg=8e-3, material=m, region=insertion.CylinderRegion(0.01, 0.0, 0.09),
+                 species="classes", seed=9, per_class=True)
+    for k, d in ((0, 2e-3), (1, 1e-3)):
+        grain = 2500.0 * np.pi / 6 * d ** 3
+        assert abs(w.masses[w.species == k].sum() - 4e-3) <= 0.5 * grain + 1e-15
+    assert min_gap(w.positions, w.radii) >= 0.0
+
+
 def test_settle_returns_time_and_raises_when_not_settled():
     w, m = world()
     w.insert_psd(psd.Uniform(min_m=1.5e-3, max_m=2e-3), count=60, material=m,

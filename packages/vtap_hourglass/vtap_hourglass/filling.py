@@ -85,7 +85,7 @@ def fill_upper_bulb(scenario: HourglassScenario, threads: int = 0,
     amount = {"count": int(fill.count)} if fill.count is not None else {"mass_kg": float(fill.mass_kg)}
     try:
         world.insert_psd(distribution, material=walls.materials[fill.material], region=region, species="classes",
-                         seed=int(scenario.fill_seed), **amount)
+                         seed=int(scenario.fill_seed), per_class=fill.sampling == "per_class", **amount)
     except (ValueError, RuntimeError) as exc:
         field = "fill.count" if fill.count is not None else "fill.mass_kg"
         raise FieldError(field, fill.count if fill.count is not None else fill.mass_kg,
@@ -110,7 +110,8 @@ def fill_upper_bulb(scenario: HourglassScenario, threads: int = 0,
 
 def _settle(world: Any, scenario: HourglassScenario, progress: Optional[ProgressFn]) -> tuple[float, bool, str]:
     """The tap scenarios' settle rule (vtap_scenario.Settle): after min_time_s, mean kinetic energy per grain and the
-    fastest grain below their thresholds at every check for hold_time_s; gives up after max_time_s."""
+    fastest grain (or the speed_quantile of the grains' speeds) below their thresholds at every check for
+    hold_time_s; gives up after max_time_s."""
     s = scenario.fill.settle
     check = max(1, int(round(SETTLE_CHECK_PERIOD_S / world.dt_s)))
     start = float(world.time_s)
@@ -121,15 +122,16 @@ def _settle(world: Any, scenario: HourglassScenario, progress: Optional[Progress
         if progress is not None:
             progress("fill", elapsed, s.max_time_s)
         ke = world.kinetic_energy_j() / world.n_particles
-        speed = world.max_speed_mps()
+        speed = world_builder.settle_speed_mps(world, s.speed_quantile)
         quiet = elapsed >= s.min_time_s and ke < s.kinetic_energy_per_grain_j and speed < s.max_speed_mps
         if not quiet:
             quiet_since = None
         elif quiet_since is None:
             quiet_since = elapsed
         if quiet and elapsed - quiet_since >= s.hold_time_s:
-            return elapsed, True, (f"settled after {elapsed:.4g} s: kinetic energy per grain {ke:.3g} J, max speed "
-                                   f"{speed:.3g} m/s")
+            return elapsed, True, (f"settled after {elapsed:.4g} s: kinetic energy per grain {ke:.3g} J, "
+                                   f"{world_builder.settle_speed_name(s.speed_quantile)} {speed:.3g} m/s")
         if elapsed >= s.max_time_s:
             return elapsed, False, (f"not settled after {elapsed:.4g} s (fill.settle.max_time_s): kinetic energy per "
-                                    f"grain {ke:.3g} J, max speed {speed:.3g} m/s; opened anyway")
+                                    f"grain {ke:.3g} J, {world_builder.settle_speed_name(s.speed_quantile)} "
+                                    f"{speed:.3g} m/s; opened anyway")

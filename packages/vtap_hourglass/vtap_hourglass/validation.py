@@ -37,6 +37,45 @@ def series_directory(cache_directory: Path, name: str, scenario) -> Path:
     return Path(cache_directory) / "hourglass" / f"{name}-{hashlib.sha256(text.encode()).hexdigest()[:16]}"
 
 
+def rekey_series(cache_directory: Path, scenarios_dir: Path) -> List[tuple]:
+    """After a schema change whose new fields' defaults keep the old behaviour (see run_cache.rekey): move the runs
+    of each validation series into the directory the current schema keys it by, with its scenario.yaml in the
+    current normal form, if that is exactly the run the current scenario file plans (same point, same seed);
+    other runs stay. Returns (old run directory, new run directory) pairs."""
+    import shutil
+
+    from vtap_scenario import ScenarioError, load_hourglass
+
+    moved = []
+    names = sorted({name for mode in SERIES.values() for name, _ in mode.values()})
+    for name in names:
+        scenario = load_hourglass(Path(scenarios_dir) / "hourglass" / f"{name}.yaml")
+        target = series_directory(cache_directory, name, scenario)
+        points = {p.name: p for p in scenario.sweep_points()}
+        for old in sorted((Path(cache_directory) / "hourglass").glob(f"{name}-*")):
+            if old == target or not old.is_dir():
+                continue
+            for run_file in sorted(old.glob("*/seed_*/scenario.yaml")):
+                run_dir = run_file.parent
+                try:
+                    run = load_hourglass(run_file.read_text(encoding="utf-8"))
+                except ScenarioError:
+                    continue
+                point = points.get(run_dir.parent.name)
+                if point is None or run_dir.name != f"seed_{run.seed}" or run != point.with_seed(run.seed):
+                    continue
+                new_dir = target / run_dir.parent.name / run_dir.name
+                if new_dir.exists():
+                    continue
+                run_file.write_text(run.to_yaml(), encoding="utf-8")
+                new_dir.parent.mkdir(parents=True, exist_ok=True)
+                shutil.move(str(run_dir), str(new_dir))
+                moved.append((run_dir, new_dir))
+            if not any(old.glob("*/seed_*/scenario.yaml")):
+                shutil.rmtree(old)
+    return moved
+
+
 def _series(ctx: Context, which: str) -> List[Dict]:
     """The run summaries of one series, simulated once per scenario content and engine version."""
     from vtap_hourglass.series import StatusLines, finished_run, run_series, series_plan

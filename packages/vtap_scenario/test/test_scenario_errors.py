@@ -263,3 +263,21 @@ def test_the_rest_before_a_reading_has_a_default_and_takes_zero(minimal):
     assert from_mapping(minimal).tap.rest_before_reading_s == 0.0
     minimal["tap"] = {"rest_before_reading_s": -1.0}
     assert str(error_for(minimal)) == "tap.rest_before_reading_s = -1.0: allowed a number in [0, 60] s"
+
+
+def test_fill_sampling_and_settle_speed_quantile_have_defaults_and_ranges(minimal):
+    s = from_mapping(minimal)
+    assert s.fill.sampling == "mixture" and s.fill.settle.speed_quantile == 1.0  # the draw and the test as before
+    assert "sampling: mixture" in s.to_yaml() and "speed_quantile: 1.0" in s.to_yaml()
+    minimal["fill"]["sampling"] = "per_class"
+    minimal["fill"]["settle"] = {"speed_quantile": 0.99}
+    s = from_mapping(minimal)
+    assert s.fill.sampling == "per_class" and s.fill.settle.speed_quantile == 0.99
+    assert vtap_scenario.load_text(s.to_yaml()) == s
+    minimal["fill"]["sampling"] = "stratified"
+    err = error_for(minimal)
+    assert err.field == "fill.sampling" and "one of mixture, per_class" in str(err)
+    minimal["fill"]["sampling"] = "per_class"
+    minimal["fill"]["settle"] = {"speed_quantile": 0.0}
+    err = error_for(minimal)
+    assert err.field == "fill.settle.speed_quantile" and "(0, 1]" in str(err), str(err)

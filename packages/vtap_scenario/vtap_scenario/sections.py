@@ -70,16 +70,24 @@ class FillColumn:
         return self
 
 
+SAMPLINGS = ("mixture", "per_class")
+
+
 @dataclass(frozen=True, kw_only=True)
 class Settle:
     """When the poured bed counts as settled: after min_time_s, the mean kinetic energy per grain below a threshold
-    and no grain faster than max_speed_mps, both at every check for hold_time_s."""
+    and no grain faster than max_speed_mps (or all but the fastest 1 - speed_quantile of them), both at every check
+    for hold_time_s."""
 
     kinetic_energy_per_grain_j: float = spec(Number("J", gt=0.0, le=1.0),
                                              "settled below this mean kinetic energy per grain", default=1e-10)
     max_speed_mps: float = spec(Number("m/s", gt=0.0, le=100.0),
                                 "and no grain faster than this (a few grains still falling onto a quiet bed)",
                                 default=0.05)
+    speed_quantile: float = spec(Number(gt=0.0, le=1.0),
+                                 "which grain max_speed_mps bounds: 1 = the fastest; 0.99 lets the fastest 1 % move "
+                                 "(fines wedged in grooves of a multimodal bed roll undamped without rolling "
+                                 "resistance, long after the bed is still)", default=1.0)
     hold_time_s: float = spec(Number("s", ge=0.0, le=100.0),
                               "both must hold at every check for this long (not a momentary lull on impact)",
                               default=0.05)
@@ -106,6 +114,11 @@ class Fill:
     seed_offset: int = spec(Number(ge=0, le=2**31, integer=True),
                             "added to the scenario seed for sampling and placing the grains (another pour, same rest)",
                             default=0)
+    sampling: str = spec(Choice(SAMPLINGS),
+                         "how the grains are drawn from a PSD of several modes or sieve classes: mixture (one by one "
+                         "from the mix: a small fill holds the classes' fractions only to its sampling noise, +-0.1 "
+                         "for ~50 coarse grains) or per_class (each class to its own share of the mass or count, "
+                         "then shuffled)", default="mixture")
     column: FillColumn = section(FillColumn, "insertion column")
     settle: Settle = section(Settle, "settle criterion")
 

@@ -156,3 +156,43 @@ def test_a_pour_that_gives_up_says_which_settle_criterion_was_not_met():
     assert "not settled after 0.2" in end.message and "(settle.max_time_s)" in end.message, end.message
     assert "(settle.kinetic_energy_per_grain_j 1e-09 J: met)" in end.message, end.message
     assert "(settle.max_speed_mps 1e-09 m/s: not met)" in end.message, end.message
+
+
+def test_a_per_class_fill_holds_the_declared_mass_fractions():
+    # blend_70_20_10_broad drawn from the mixture came out 0.776:0.148:0.076 (its ~50 coarse grains); per class each
+    # mode's mass is within half of its largest grain of its share (the stopping rule, class by class)
+    import vtap_engine
+    from vtap_scenario.variants import with_changes
+
+    base = vtap_scenario.load_file(REPO / "scenarios" / "blend_70_20_10_broad.yaml")
+    mixed_d, mixed_c = world_builder.sample_fill(base)
+    s = with_changes(base, base.name, {"fill.sampling": "per_class"})
+    d, c = world_builder.sample_fill(s)
+    mixed = np.bincount(mixed_c, weights=mixed_d ** 3) / np.sum(mixed_d ** 3)
+    assert np.round(mixed, 3).tolist() == [0.776, 0.148, 0.076]
+    rho = s.materials[s.fill.material].density_kgpm3
+    mass = rho * np.pi / 6 * np.bincount(c, weights=d ** 3)
+    mix = vtap_engine.psd.from_dict(s.psd.to_dict())
+    half_grain = [0.5 * rho * np.pi / 6 * mix.class_distribution(k).max_diameter_m ** 3 for k in range(3)]
+    assert np.all(np.abs(mass - s.fill.mass_kg * np.array([0.7, 0.2, 0.1])) <= half_grain), mass
+    plan = world_builder.plan_fill(s)
+    assert np.array_equal(np.sort(2 * plan.radii_m), np.sort(d))  # the pour places these grains
+
+
+def test_settle_on_a_speed_quantile_leaves_the_fastest_grains_out():
+    settle = {**TINY["fill"]["settle"], "max_speed_mps": 2e-3}
+    ends = {}
+    for q in (1.0, 0.5):
+        exp = Experiment(scenario(fill={**TINY["fill"], "count": 50, "settle": {**settle, "speed_quantile": q}}),
+                         threads=1)
+        exp.start_pour()
+        events = []
+        while exp.mode == POURING:
+            events += exp.advance(3000).events
+            fastest = world_builder.settle_speed_mps(exp.world)
+            assert fastest == exp.world.max_speed_mps()  # q = 1: the fastest grain, as before the quantile
+            assert world_builder.settle_speed_mps(exp.world, 0.5) <= fastest
+        ends[q] = events[-1]
+    assert ends[1.0].settled and ends[0.5].settled, (ends[1.0].message, ends[0.5].message)
+    assert ends[0.5].state.time_s <= ends[1.0].state.time_s
+    assert "max speed" in ends[1.0].message and "grain speed at the 0.5 quantile" in ends[0.5].message

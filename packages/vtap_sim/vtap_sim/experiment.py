@@ -14,8 +14,9 @@ Stepping rules (why the physics does not depend on when anything is called, only
 - advance() steps only while pouring or while a plate program has an installed horizon ahead; idle it returns at once.
 - Pour: the settle test runs every settle_check_steps steps counted from the start of the pour, so the pour ends
   at the same step whatever the batch sizes. Settled = after settle.min_time_s, mean kinetic energy per grain below
-  its threshold and the fastest grain below settle.max_speed_mps at every check for settle.hold_time_s (so a
-  momentary lull on impact, or a few grains still falling onto a quiet bed, does not end the pour).
+  its threshold and the fastest grain (or the settle.speed_quantile of the grains' speeds) below
+  settle.max_speed_mps at every check for settle.hold_time_s (so a momentary lull on impact, or a few grains still
+  falling onto a quiet bed, does not end the pour).
 - Program: see plate_commands (install at deterministic times, never past the horizon, readings at the first step
   at or after the commanded time).
 - until_s only splits batches (publishing times); it never changes the steps taken.
@@ -109,6 +110,7 @@ class _Pour:
     max_time_s: float
     count: int
     max_speed_mps: float = math.inf
+    speed_quantile: float = 1.0
     hold_time_s: float = 0.0
     quiet_since_s: Optional[float] = None  # sim time of the first check of the current run of quiet checks
 
@@ -176,7 +178,8 @@ class Experiment:
         ke = settle_ke_per_grain_j if settle_ke_per_grain_j > 0 else settle.kinetic_energy_per_grain_j
         self._pour = _Pour(start_time_s=self.time_s, start_step=int(self.world.step_count),
                            settle_ke_per_grain_j=ke, min_time_s=settle.min_time_s, max_time_s=settle.max_time_s,
-                           count=plan.count, max_speed_mps=settle.max_speed_mps, hold_time_s=settle.hold_time_s)
+                           count=plan.count, max_speed_mps=settle.max_speed_mps,
+                           speed_quantile=settle.speed_quantile, hold_time_s=settle.hold_time_s)
         self._cache_totals()
         self.mode = POURING
         return plan.count
@@ -224,15 +227,16 @@ class Experiment:
             return
         elapsed = self.time_s - p.start_time_s
         ke = float(self.world.kinetic_energy_j()) / max(1, p.count)
-        speed = float(self.world.max_speed_mps())
+        speed = world_builder.settle_speed_mps(self.world, p.speed_quantile)
         quiet = elapsed >= p.min_time_s and ke < p.settle_ke_per_grain_j and speed < p.max_speed_mps
+        which = world_builder.settle_speed_name(p.speed_quantile)
         if not quiet:
             p.quiet_since_s = None
         elif p.quiet_since_s is None:
             p.quiet_since_s = elapsed
         if quiet and elapsed - p.quiet_since_s >= p.hold_time_s:
             message = (f"settled after {elapsed:.4g} s of sim time: kinetic energy per grain {ke:.3g} J < "
-                       f"{p.settle_ke_per_grain_j:.3g} J and max speed {speed:.3g} m/s < {p.max_speed_mps:.3g} m/s "
+                       f"{p.settle_ke_per_grain_j:.3g} J and {which} {speed:.3g} m/s < {p.max_speed_mps:.3g} m/s "
                        f"since {p.quiet_since_s:.4g} s")
             self._finish_pour(True, message, result)
         elif elapsed >= p.max_time_s:
@@ -240,7 +244,7 @@ class Experiment:
             verdict = {True: "met", False: "not met"}
             message = (f"not settled after {elapsed:.4g} s (settle.max_time_s): kinetic energy per grain {ke:.3g} J "
                        f"(settle.kinetic_energy_per_grain_j {p.settle_ke_per_grain_j:.3g} J: "
-                       f"{verdict[ke < p.settle_ke_per_grain_j]}), fastest grain {speed:.3g} m/s "
+                       f"{verdict[ke < p.settle_ke_per_grain_j]}), {which} {speed:.3g} m/s "
                        f"(settle.max_speed_mps {p.max_speed_mps:.3g} m/s: {verdict[speed < p.max_speed_mps]})")
             self._finish_pour(False, message, result)
 
@@ -251,12 +255,12 @@ class Experiment:
         result.events.append(PourFinished(settled=settled, message=message, state=self.measure(0)))
 
     def pour_progress(self) -> tuple[float, float, float]:
-        """(sim time since the pour started [s], kinetic energy per grain [J], speed of the fastest grain [m/s]):
-        the figures the settle test compares with settle.kinetic_energy_per_grain_j and settle.max_speed_mps."""
+        """(sim time since the pour started [s], kinetic energy per grain [J], grain speed [m/s]: the fastest's, or
+        the settle.speed_quantile of them): the figures the settle test compares with its thresholds."""
         p = self._pour
         n = max(1, self.world.n_particles)
         return (self.time_s - p.start_time_s if p else 0.0, float(self.world.kinetic_energy_j()) / n,
-                float(self.world.max_speed_mps()))
+                world_builder.settle_speed_mps(self.world, p.speed_quantile if p else 1.0))
 
     def _advance_program(self, max_steps: int, until_s: Optional[float], result: AdvanceResult) -> None:
         q = self.plate

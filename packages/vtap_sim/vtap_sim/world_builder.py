@@ -91,11 +91,27 @@ def sample_fill(scenario: Scenario, fill: Optional[Fill] = None,
         raise FieldError("fill.material", fill.material, "a key of materials: " + ", ".join(scenario.materials))
     seed = int(scenario.seed + fill.seed_offset)
     distribution = ve.psd.from_dict(psd.to_dict())
+    per_class = fill.sampling == "per_class"
     if fill.count is not None:
-        return distribution.sample_diameters_m(count=int(fill.count), seed=seed, return_classes=True)
+        return distribution.sample_diameters_m(count=int(fill.count), seed=seed, return_classes=True,
+                                               per_class=per_class)
     density = scenario.materials[fill.material].density_kgpm3
     return distribution.sample_diameters_m(mass_kg=float(fill.mass_kg), density_kgpm3=density, seed=seed,
-                                           return_classes=True)
+                                           return_classes=True, per_class=per_class)
+
+
+def settle_speed_mps(world: Any, speed_quantile: float = 1.0) -> float:
+    """The grain speed a settle test compares with settle.max_speed_mps: the fastest grain's, or at speed_quantile
+    < 1 that quantile of the grains' speeds (the fastest few, rattlers, left out)."""
+    if speed_quantile >= 1.0:
+        return float(world.max_speed_mps())
+    speeds = np.linalg.norm(np.asarray(world.velocities), axis=1)
+    return float(np.quantile(speeds, speed_quantile)) if speeds.size else 0.0
+
+
+def settle_speed_name(speed_quantile: float = 1.0) -> str:
+    """What settle_speed_mps measures, for messages."""
+    return "max speed" if speed_quantile >= 1.0 else f"grain speed at the {speed_quantile:g} quantile"
 
 
 def plan_fill(scenario: Scenario, fill: Optional[Fill] = None, psd: Optional[Psd] = None) -> FillPlan:

@@ -22,6 +22,7 @@ import sys
 import time
 from typing import Any, Dict, List, Mapping, Optional, Sequence, TextIO
 
+import vtap_scenario
 from vtap_scenario import Scenario
 
 REPO_SCENARIOS = "scenarios"
@@ -156,6 +157,34 @@ class RunCache:
         partial.replace(path)
         self._memory[path.name] = record
         return record
+
+
+def rekey(directory: pathlib.Path) -> List[tuple[str, str]]:
+    """Move every record of this engine to the key the current schema gives its scenario; returns (old, new) names.
+
+    A record is keyed by its scenario's normal form (all fields, defaults filled): a new schema field changes every
+    normal form, and so every key, though a default that keeps the old behaviour leaves the runs valid. Only for
+    that case: each record's stored scenario_yaml is read with the current schema, and the record moves to that
+    normal form's key (its scenario_yaml rewritten). Records of another engine build, or whose scenario no longer
+    loads, stay where they are."""
+    moved = []
+    cache = RunCache(directory)
+    for path in sorted(pathlib.Path(directory).glob("*.json")):
+        record = json.loads(path.read_text(encoding="utf-8"))
+        if record.get("engine_version") != engine_version() or "scenario_yaml" not in record:
+            continue
+        try:
+            scenario = vtap_scenario.load_text(record["scenario_yaml"])
+        except vtap_scenario.ScenarioError:
+            continue
+        target = cache.path_for(scenario)
+        if target == path:
+            continue
+        record["scenario_yaml"] = scenario.to_yaml()
+        cache._store(scenario, record)
+        path.unlink()
+        moved.append((path.name, target.name))
+    return moved
 
 
 class PourStatus:

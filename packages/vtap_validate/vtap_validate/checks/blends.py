@@ -14,11 +14,14 @@ Measured in session 15 (the 70:20:10 narrow pour followed grain by grain from 0.
 fines wedged between a coarse grain and the wall (or two coarse grains), rolling to and fro along the groove at
 ~0.1 m/s with their energy constant to 1e-5: without rolling resistance (these materials have none) nothing
 dissipates a grain that rolls without slipping at steady overlaps (engine/tests/python/test_world_motion.py). The
-skeleton is at rest; the beds are read as they are.
+skeleton is at rest; the beds are read as they are. (settle.speed_quantile, e.g. 0.99, ends such a pour once the
+bed is still; the blend scenarios do not use it yet: their runs predate it.)
 
 The table gives each bed's composition as sampled: the pour draws grains from the mixture one by one until the fill
 mass is reached, so a 30 g bed with ~50 coarse grains holds its modes' mass fractions only to about +-0.1 (one
 coarse grain is 1.3 % of the mass). A comparison of two blends is then also a comparison of two draws.
+fill.sampling: per_class draws each mode to its own share instead (within half a grain); not used by these
+scenarios yet either.
 """
 from __future__ import annotations
 
