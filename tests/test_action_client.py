@@ -57,7 +57,10 @@ def server():
     thread = threading.Thread(target=executor.spin, daemon=True)
     thread.start()
     yield context, executor, answered
-    executor.shutdown(timeout_sec=2.0)
+    # the spin thread must be out of its wait before the context goes: a wait set built on a shut-down context
+    # raises in that thread (seen once on the loaded machine, when 2 s were not enough for the executor to stop)
+    executor.shutdown(timeout_sec=30.0)
+    thread.join(timeout=30.0)
     node.destroy_node()
     rclpy.shutdown(context=context)
 
