@@ -448,13 +448,17 @@ def test_a_long_pour_prints_a_status_line_at_most_every_so_often():
     settle = scenario.fill.settle
     assert out.getvalue() == (f"vtap validate: tiny: pouring: 0.125 of at most {settle.max_time_s:g} s simulated, "
                               f"kinetic energy per grain 3.5e-09 J (settled below "
-                              f"{settle.kinetic_energy_per_grain_j:.3g} J), fastest grain 0.042 m/s (settled below "
+                              f"{settle.kinetic_energy_per_grain_j:.3g} J), max speed 0.042 m/s (settled below "
                               f"{settle.max_speed_mps:.3g} m/s)\n")
     quiet = io.StringIO()
     status = PourStatus(scenario, quiet, every_s=3600.0)
     for t in (0.1, 0.2, 0.3):
         status(t, 1e-9, 0.0)
     assert quiet.getvalue() == ""  # within the hour: nothing yet
+    blend = vtap_scenario.load_file(REPO / "scenarios" / "blend_70_20_10_narrow.yaml")  # settles on a quantile
+    out = io.StringIO()
+    PourStatus(blend, out, every_s=0.0)(0.2, 1e-9, 0.3)
+    assert "grain speed at the 0.99 quantile 0.3 m/s (settled below 0.05 m/s)" in out.getvalue()
 
 
 def _without_new_fields(normal_form: str) -> str:

@@ -189,14 +189,16 @@ def rekey(directory: pathlib.Path) -> List[tuple[str, str]]:
 
 class PourStatus:
     """A status line at most every every_s seconds of wall time while a bed settles (a tri-modal pour runs for
-    most of an hour): the sim time against the settle limit, the kinetic energy and the fastest grain against their
-    thresholds."""
+    most of an hour): the sim time against the settle limit, the kinetic energy and the grain speed (the fastest's, or
+    settle.speed_quantile's) against their thresholds."""
 
     def __init__(self, scenario: Scenario, stream: TextIO, every_s: float = 60.0) -> None:
         self.scenario, self.stream, self.every_s = scenario, stream, every_s
         self._last = time.monotonic()
 
-    def __call__(self, elapsed_s: float, kinetic_energy_per_grain_j: float, max_speed_mps: float) -> None:
+    def __call__(self, elapsed_s: float, kinetic_energy_per_grain_j: float, speed_mps: float) -> None:
+        from vtap_sim.world_builder import settle_speed_name
+
         now = time.monotonic()
         if now - self._last < self.every_s:
             return
@@ -204,8 +206,8 @@ class PourStatus:
         settle = self.scenario.fill.settle
         print(f"vtap validate: {self.scenario.name}: pouring: {elapsed_s:.3f} of at most {settle.max_time_s:g} s "
               f"simulated, kinetic energy per grain {kinetic_energy_per_grain_j:.3g} J (settled below "
-              f"{settle.kinetic_energy_per_grain_j:.3g} J), fastest grain {max_speed_mps:.3g} m/s (settled below "
-              f"{settle.max_speed_mps:.3g} m/s)", file=self.stream, flush=True)
+              f"{settle.kinetic_energy_per_grain_j:.3g} J), {settle_speed_name(settle.speed_quantile)} "
+              f"{speed_mps:.3g} m/s (settled below {settle.max_speed_mps:.3g} m/s)", file=self.stream, flush=True)
 
 
 class _LineStream:
