@@ -165,7 +165,7 @@ def test_a_per_class_fill_holds_the_declared_mass_fractions():
     from vtap_scenario.variants import with_changes
 
     base = vtap_scenario.load_file(REPO / "scenarios" / "blend_70_20_10_broad.yaml")
-    mixed_d, mixed_c = world_builder.sample_fill(base)
+    mixed_d, mixed_c = world_builder.sample_fill(with_changes(base, base.name, {"fill.sampling": "mixture"}))
     s = with_changes(base, base.name, {"fill.sampling": "per_class"})
     d, c = world_builder.sample_fill(s)
     mixed = np.bincount(mixed_c, weights=mixed_d ** 3) / np.sum(mixed_d ** 3)
