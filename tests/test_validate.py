@@ -455,9 +455,11 @@ def test_a_long_pour_prints_a_status_line_at_most_every_so_often():
     for t in (0.1, 0.2, 0.3):
         status(t, 1e-9, 0.0)
     assert quiet.getvalue() == ""  # within the hour: nothing yet
-    blend = vtap_scenario.load_file(REPO / "scenarios" / "blend_70_20_10_narrow.yaml")  # settles on a quantile
+    from vtap_scenario.variants import with_changes
+
+    quantile = with_changes(scenario, "tiny", {"fill.settle.speed_quantile": 0.99})  # settles on a speed quantile
     out = io.StringIO()
-    PourStatus(blend, out, every_s=0.0)(0.2, 1e-9, 0.3)
+    PourStatus(quantile, out, every_s=0.0)(0.2, 1e-9, 0.3)
     assert "grain speed at the 0.99 quantile 0.3 m/s (settled below 0.05 m/s)" in out.getvalue()
 
 
