@@ -108,8 +108,6 @@ class Distribution:
         add up to count (largest remainders). The grains are then shuffled (seeded), so the order in which they are
         placed mixes the classes as a draw from the mixture does.
         """
-        if per_class and self.num_classes > 1:
-            return self._sample_per_class(count, mass_kg, density_kgpm3, seed, return_classes)
         if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0 or seed >= 2**64:
             raise ValueError(f"seed = {seed!r}; allowed: an integer in [0, 2**64)")
         if (count is None) == (mass_kg is None):
@@ -120,10 +118,13 @@ class Distribution:
                 raise ValueError(f"count = {count!r}; allowed: an integer >= 0")
             if density_kgpm3 is not None:
                 raise ValueError(f"density_kgpm3 = {density_kgpm3!r}; allowed: only together with mass_kg")
+        elif density_kgpm3 is None:
+            raise ValueError("density_kgpm3 = None; allowed: a density > 0 (kg/m^3) when sampling by mass_kg")
+        if per_class and self.num_classes > 1:
+            return self._sample_per_class(count, mass_kg, density_kgpm3, int(seed), return_classes)
+        if count is not None:
             diameters, classes = self._core.sample_count(int(count), int(seed))
         else:
-            if density_kgpm3 is None:
-                raise ValueError("density_kgpm3 = None; allowed: a density > 0 (kg/m^3) when sampling by mass_kg")
             diameters, classes = self._core.sample_mass(float(mass_kg), float(density_kgpm3), int(seed))
         return (diameters, classes) if return_classes else diameters
 
@@ -135,21 +136,16 @@ class Distribution:
 
     def _sample_per_class(self, count: int | None, mass_kg: float | None, density_kgpm3: float | None, seed: int,
                           return_classes: bool) -> np.ndarray | tuple[np.ndarray, np.ndarray]:
-        if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0 or seed >= 2**64:
-            raise ValueError(f"seed = {seed!r}; allowed: an integer in [0, 2**64)")
-        if (count is None) == (mass_kg is None):
-            raise ValueError(f"count = {count!r}, mass_kg = {mass_kg!r}; allowed: exactly one of count or mass_kg")
+        """sample_diameters_m(per_class=True), its arguments already checked there."""
         classes = range(self.num_classes)
         if count is not None:
-            if isinstance(count, bool) or not isinstance(count, (int, np.integer)) or count < 0:
-                raise ValueError(f"count = {count!r}; allowed: an integer >= 0")
             exact = int(count) * self.number_fractions
             counts = np.floor(exact).astype(np.int64)
             counts[np.argsort(counts - exact, kind="stable")[: int(count) - int(counts.sum())]] += 1
         # each class its own stream of random numbers (golden-ratio mixing of the seed), the shuffle another
         parts = []
         for k in classes:
-            class_seed = (int(seed) * 0x9E3779B97F4A7C15 + k + 1) % 2**64
+            class_seed = (seed * 0x9E3779B97F4A7C15 + k + 1) % 2**64
             sub = self.class_distribution(k)
             if count is not None:
                 d = sub.sample_diameters_m(count=int(counts[k]), seed=class_seed)
@@ -161,7 +157,7 @@ class Distribution:
             parts.append(np.asarray(d, dtype=np.float64))
         diameters = np.concatenate(parts)
         labels = np.concatenate([np.full(part.size, k, dtype=np.int32) for k, part in zip(classes, parts, strict=True)])
-        order = np.random.default_rng(int(seed)).permutation(diameters.size)
+        order = np.random.default_rng(seed).permutation(diameters.size)
         return (diameters[order], labels[order]) if return_classes else diameters[order]
 
     # ---- serialisation -------------------------------------------------------------------------------------

@@ -38,7 +38,7 @@ PROGRAM_ID = "headless"
 
 # progress(tap_index, taps_planned, apparent_density_kgpm3, packing_fraction), as vtap_bringup.progress.TapProgress
 ProgressCallback = Callable[[int, int, float, float], None]
-# (sim time since the pour started [s], kinetic energy per grain [J], fastest grain [m/s])
+# (sim time since the pour started [s], kinetic energy per grain [J], grain speed of the settle test [m/s])
 PourProgress = Callable[[float, float, float], None]
 
 
@@ -97,8 +97,8 @@ def clock_time_s(t_s: float) -> float:
 
 def pour(exp: Experiment, progress: Optional[PourProgress] = None) -> PourFinished:
     """Pour and settle the scenario's fill; the PourFinished event (settled or given up). progress is called after
-    every batch of steps with (sim time since the pour started [s], mean kinetic energy per grain [J], speed of the
-    fastest grain [m/s]): Experiment.pour_progress."""
+    every batch of steps with (sim time since the pour started [s], mean kinetic energy per grain [J], the grain
+    speed the settle test compares, the fastest's or settle.speed_quantile's [m/s]): Experiment.pour_progress."""
     exp.start_pour()
     while exp.mode == POURING:
         for ev in exp.advance(ADVANCE_STEPS).events:
