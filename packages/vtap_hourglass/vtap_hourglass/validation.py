@@ -78,18 +78,14 @@ def rekey_series(cache_directory: Path, scenarios_dir: Path) -> List[tuple]:
 
 def _series(ctx: Context, which: str) -> List[Dict]:
     """The run summaries of one series, simulated once per scenario content and engine version."""
-    from vtap_hourglass.series import StatusLines, finished_run, run_series, series_plan
+    from vtap_hourglass.series import StatusLines, run_series
     from vtap_scenario import load_hourglass
 
     name, seeds = SERIES[ctx.mode][which]
     scenario = load_hourglass(ctx.scenarios_dir / "hourglass" / f"{name}.yaml")
     out = series_directory(ctx.cache.directory, name, scenario)
-    plan = series_plan(scenario, seeds, out)
-    if ctx.cache.reuse and all(finished_run(s, run_dir) is not None for s, run_dir in plan):
-        print(f"  hourglass: reusing the {len(plan)} runs of {name} in {out}", flush=True)
-    else:
-        print(f"  hourglass: running {name} ({len(scenario.sweep_points())} orifices x {seeds} seed(s)) into {out}",
-              flush=True)
+    # run_series says how many of the runs it found finished (with resume) and runs the others
+    print(f"  hourglass: {name} ({len(scenario.sweep_points())} orifices x {seeds} seed(s)) in {out}", flush=True)
     # resumed: a series stopped part way keeps its finished runs (each run's directory is complete or absent)
     return run_series(scenario, seeds=seeds, out_dir=out, threads=ctx.cache.threads, jobs=ctx.cache.jobs,
                       resume=ctx.cache.reuse, progress=StatusLines(prefix="vtap validate: hourglass"))
