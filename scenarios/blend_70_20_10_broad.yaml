@@ -21,14 +21,16 @@
 # step is 4^-0.4 = 0.57x as long (1.48 -> 0.85 us here, critical_fraction 1.0), so a run takes ~1.7x the steps
 # and the wall time of before. The blend_* scenarios all use this material, so they stay comparable.
 #
-# What to expect: measured 2026-12-23 with vtap validate (one thread, beside other runs): 1879 grains sampled as
-# 0.776:0.148:0.076 by mass; bulk packing 0.6328 poured, 0.6433 after 4 taps; 59 min.
-# The pour stops at settle.max_time_s (3 s), not settled. Followed grain by grain for the narrow 70:20:10 bed: 1 mm
-# fines wedged between a coarse grain and the wall roll to and fro undamped (no rolling resistance), while the
-# packing is final by ~0.4 s (apparent 0.6130, bulk 0.7037 at 0.4 s and at 3 s). The paper expects 70:20:10 above
-# 58:28:14, broad above narrow fractions and every blend above the monomodal reference blend_monomodal (vtap
-# validate's blends check compares them; docs/validation.md); a 30 g bed holds its modes' mass fractions only to
-# about +-0.1 (~50 coarse grains), so each comparison is also one of two draws.
+# What to expect: the current figures are in docs/validation.md (the blends check). Measured 2026-12-23 before
+# fill.sampling: per_class and settle.speed_quantile: 0.99 came in (one thread, beside other runs): 1879 grains
+# sampled as 0.776:0.148:0.076 by mass; bulk packing 0.6328 poured, 0.6433 after 4 taps; 59 min. The pour stopped at
+# settle.max_time_s (3 s), not settled. Followed grain by grain for the narrow 70:20:10 bed: 1 mm fines wedged
+# between a coarse grain and the wall roll to and fro undamped (no rolling resistance), while the packing is final
+# by ~0.4 s (apparent 0.6130, bulk 0.7037 at 0.4 s and at 3 s). The paper expects 70:20:10 above 58:28:14, broad
+# above narrow fractions and every blend above the monomodal reference blend_monomodal (vtap validate's blends check
+# compares them; docs/validation.md); a 30 g bed holds its modes' mass fractions only to about +-0.1 (~50 coarse
+# grains), so each comparison was also one of two draws: hence sampling: per_class. With speed_quantile 0.99 the
+# pour ends once all but the fastest 1 % of the grains are below 0.05 m/s.
 name: blend_70_20_10_broad
 description: >-
   Blend (scaled): the paper's optimal tri-modal mass ratio 70:20:10, broad fractions (15 % relative spread); sizes 7 / 2.5 / 1 mm in a 36 mm cylinder, 4 taps at 3 mm / 4 Hz.
@@ -52,8 +54,10 @@ psd:
 fill:
   material: glass_soft
   mass_kg: 0.03
+  sampling: per_class      # each mode to its share of the 30 g (drawn from the mix: +-0.1 on the coarse fraction)
   settle:
     kinetic_energy_per_grain_j: 1.0e-9
+    speed_quantile: 0.99   # the fastest 1 % may move: fines wedged in grooves roll undamped (see the header)
     min_time_s: 0.1
     max_time_s: 3.0
 tap:

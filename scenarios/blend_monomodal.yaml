@@ -17,9 +17,10 @@
 # step is 4^-0.4 = 0.57x as long (10.7 -> 6.1 us here, critical_fraction 1.0), so a run takes ~1.7x the steps
 # and the wall time of before. The blend_* scenarios all use this material, so they stay comparable.
 #
-# What to expect: a few minutes here (a minute or two with the softer 5e6 Pa grains); the lowest packing of the
-# blend family, since one size cannot fill its own voids (measured by make validate with the softer grains: bulk
-# packing 0.557 poured, 0.584 after 4 taps; not yet measured with these).
+# What to expect: a minute here; the lowest packing of the blend family, since one size cannot fill its own voids
+# (measured 2026-12-23 with the fastest-grain settle test: bulk packing 0.5710 poured, 0.6010 after 4 taps; the
+# current figures are in docs/validation.md). Sampling and settle test as the tri-modal blends' (per_class: one
+# class here, the same draw; speed_quantile 0.99), so that the four are read alike.
 name: blend_monomodal
 description: >-
   Blend reference (scaled): 4 mm spheres only, 30 g in a 36 mm cylinder, 4 taps at 3 mm / 4 Hz.
@@ -44,8 +45,10 @@ psd:
 fill:
   material: glass_soft
   mass_kg: 0.03
+  sampling: per_class      # each mode to its share of the 30 g (drawn from the mix: +-0.1 on the coarse fraction)
   settle:
     kinetic_energy_per_grain_j: 1.0e-9
+    speed_quantile: 0.99   # the fastest 1 % may move: fines wedged in grooves roll undamped (see the header)
     min_time_s: 0.1
     max_time_s: 3.0
 tap:

@@ -351,10 +351,11 @@ def test_the_blend_check_compares_the_blends_it_got_in_one_batch(tmp_path):
     assert not by_name["tapped packing, broad minus narrow 70:20:10"].passed  # the broad blend's run failed
     assert any("FAILED: BlowUpError" in cell for row in outcome.tables[0][2] for cell in row)
     assert "monomodal 4 mm pour: settled after 0.15 s of sim time" in outcome.notes  # how each pour ended
-    # each bed's composition as its pour samples it (30 g: ~50 coarse grains, so +-0.1 off the declared 0.70)
+    # each bed's composition as its pour samples it (the blends draw per class: the declared fractions within
+    # half a grain; drawn from the mix their ~50 coarse grains had put them +-0.1 off, e.g. 0.776 for the broad one)
     rows = {row[1]: row for row in outcome.tables[0][2]}
-    assert rows["blend_70_20_10_narrow"][3] == "0.682:0.215:0.103 (0.70:0.20:0.10)"
-    assert rows["blend_70_20_10_broad"][3] == "0.776:0.148:0.076 (0.70:0.20:0.10)"
+    assert rows["blend_70_20_10_narrow"][3] == "0.699:0.200:0.100 (0.70:0.20:0.10)"
+    assert rows["blend_70_20_10_broad"][3] == "0.703:0.198:0.099 (0.70:0.20:0.10)"
     assert rows["blend_monomodal"][3] == "1.000"
 
 
