@@ -8,20 +8,19 @@ with 5e6 Pa and the default 10 % guard the engine stopped the tri-modal pours wi
 landing on a 1 mm one overlaps it by more than 10 % of the smaller radius), and a run the engine stops has no figure
 (its comparisons fail, the reason is in the table).
 
-How each pour ended is listed with the table. The tri-modal pours tend to stop at settle.max_time_s (3 s) rather
-than settle, with a kinetic energy per grain far below the threshold: what keeps them going is settle.max_speed_mps.
-Measured in session 15 (the 70:20:10 narrow pour followed grain by grain from 0.7 s): the fastest grains are 1 mm
-fines wedged between a coarse grain and the wall (or two coarse grains), rolling to and fro along the groove at
-~0.1 m/s with their energy constant to 1e-5: without rolling resistance (these materials have none) nothing
-dissipates a grain that rolls without slipping at steady overlaps (engine/tests/python/test_world_motion.py). The
-skeleton is at rest; the beds are read as they are. (settle.speed_quantile, e.g. 0.99, ends such a pour once the
-bed is still; the blend scenarios do not use it yet: their runs predate it.)
+How each pour ended is listed with the table. Without settle.speed_quantile the tri-modal pours stopped at
+settle.max_time_s (3 s) rather than settle, with a kinetic energy per grain far below the threshold, held by
+settle.max_speed_mps. Measured in session 15 (the 70:20:10 narrow pour followed grain by grain from 0.7 s): the
+fastest grains are 1 mm fines wedged between a coarse grain and the wall (or two coarse grains), rolling to and fro
+along the groove at ~0.1 m/s with their energy constant to 1e-5: without rolling resistance (these materials have
+none) nothing dissipates a grain that rolls without slipping at steady overlaps (engine/tests/python/
+test_world_motion.py), while the skeleton is at rest from ~0.4 s. The blend scenarios therefore use
+settle.speed_quantile 0.99: the pour ends once all but the fastest 1 % of the grains are still.
 
-The table gives each bed's composition as sampled: the pour draws grains from the mixture one by one until the fill
-mass is reached, so a 30 g bed with ~50 coarse grains holds its modes' mass fractions only to about +-0.1 (one
-coarse grain is 1.3 % of the mass). A comparison of two blends is then also a comparison of two draws.
-fill.sampling: per_class draws each mode to its own share instead (within half a grain); not used by these
-scenarios yet either.
+The table gives each bed's composition as sampled. Drawn from the mixture one by one until the fill mass is
+reached, a 30 g bed with ~50 coarse grains holds its modes' mass fractions only to about +-0.1 (one coarse grain is
+1.3 % of the mass), and a comparison of two blends is then also one of two draws; the blend scenarios therefore use
+fill.sampling: per_class, which draws each mode to its own share (within half a grain).
 """
 from __future__ import annotations
 
