@@ -8,6 +8,7 @@
   <license>Apache-2.0</license>
 
   <exec_depend>rclpy</exec_depend>
+  <exec_depend>vtap_ros_util</exec_depend>
   <exec_depend>vtap_interfaces</exec_depend>
   <exec_depend>vtap_scenario</exec_depend>
   <exec_depend>python3-numpy</exec_depend>

@@ -6,12 +6,12 @@ import math
 import sys
 import time
 
-import rclpy
 from rclpy.action import ActionServer
-from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
+from rclpy.executors import MultiThreadedExecutor
 from rclpy.node import Node
 from vtap_interfaces.action import RunTaps
 from vtap_interfaces.msg import PackingMetrics
+from vtap_ros_util.node_process import ros_node
 
 
 TAP_DURATION_S = 0.05
@@ -59,18 +59,11 @@ class ThrowawayTapServer(Node):
 
 
 def main(args=None) -> int:
-    rclpy.init(args=args)
-    node = ThrowawayTapServer()
-    executor = MultiThreadedExecutor()
-    executor.add_node(node)
-    print("ready", flush=True)
-    try:
+    with ros_node(ThrowawayTapServer, args) as node:
+        executor = MultiThreadedExecutor()
+        executor.add_node(node)
+        print("ready", flush=True)
         executor.spin()
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        node.destroy_node()
-        rclpy.try_shutdown()
     return 0
 
 

@@ -31,12 +31,12 @@ import rclpy
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from foxglove import Channel, Schema
 from foxglove.websocket import ChannelView, Client, ServerListener
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile
 from vtap_recorder import definitions
 from vtap_recorder import qos as qos_util
-from vtap_recorder.ros_util import float_param, int_param, string_param, strings_param
+from vtap_ros_util.node_process import ros_node
+from vtap_ros_util.parameters import float_param, int_param, string_param, strings_param
 
 from vtap_bridge.client_throttle import ClientThrottle
 
@@ -293,27 +293,17 @@ class FoxgloveBridgeNode(Node):
                                    f"{per_topic})")
             self._last_drop_report, self._last_drop_report_s = dropped, now
 
-    def shutdown(self) -> None:
+    def stop(self) -> None:
         self._server.stop()
 
 
 def main(args=None) -> None:
-    rclpy.init(args=args)
-    node = None
     try:
-        node = FoxgloveBridgeNode()
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
+        with ros_node(FoxgloveBridgeNode, args) as node:
+            rclpy.spin(node)
     except BridgeStartError as exc:
         print(f"vtap_bridge: {exc}", file=sys.stderr, flush=True)
-        rclpy.try_shutdown()
         sys.exit(1)
-    finally:
-        if node is not None:
-            node.shutdown()
-            node.destroy_node()
-        rclpy.try_shutdown()
 
 
 if __name__ == "__main__":

@@ -17,9 +17,8 @@ import threading
 import time
 from typing import Dict, Optional
 
-import rclpy
 from rclpy.duration import Duration
-from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
+from rclpy.executors import MultiThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock
@@ -27,7 +26,9 @@ from std_srvs.srv import Trigger
 
 from vtap_recorder import bag_reader, definitions
 from vtap_recorder import qos as qos_util
-from vtap_recorder.ros_util import bool_param, float_param, int_param, string_param, strings_param
+from vtap_ros_util.node_process import ros_node
+from vtap_ros_util.parameters import bool_param, float_param, int_param, string_param, strings_param
+
 
 CLOCK_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.BEST_EFFORT, durability=DurabilityPolicy.VOLATILE)
 
@@ -207,23 +208,13 @@ class PlayerNode(Node):
 
 
 def main(args=None) -> None:
-    rclpy.init(args=args)
-    node = None
-    try:
-        node = PlayerNode()
+    with ros_node(PlayerNode, args) as node:
         executor = MultiThreadedExecutor(num_threads=2)
         executor.add_node(node)
         node.start()
         while not node.done.is_set():
             executor.spin_once(timeout_sec=0.1)
         node.get_logger().info(f"played {node.published} messages")
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        if node is not None:
-            node.stop()
-            node.destroy_node()
-        rclpy.try_shutdown()
 
 
 if __name__ == "__main__":

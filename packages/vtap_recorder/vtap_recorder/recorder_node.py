@@ -29,7 +29,7 @@ import rclpy
 import yaml
 from rcl_interfaces.srv import GetParameters, ListParameters
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
-from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.parameter import parameter_value_to_python
 from rclpy.serialization import deserialize_message
@@ -40,8 +40,10 @@ from vtap_interfaces.srv import StartRecording
 from vtap_recorder import definitions
 from vtap_recorder import qos as qos_util
 from vtap_recorder.bag_writer import COMPRESSIONS, BagWriter
-from vtap_recorder.ros_util import (bool_param, float_param, int_param, message_to_data, string_param,
-                                    strings_param)
+from vtap_recorder.plain_data import message_to_data
+from vtap_ros_util.node_process import ros_node
+from vtap_ros_util.parameters import bool_param, float_param, int_param, string_param, strings_param
+
 
 DEFAULT_INCLUDE = ["/clock", "/diagnostics", "/rosout", "/vtap/.*"]
 TAP_REPORT_TOPIC = "/vtap/tap_report"
@@ -448,23 +450,11 @@ def _provenance() -> Dict[str, str]:
 
 
 def main(args=None) -> None:
-    rclpy.init(args=args)
-    node = None
-    try:
-        node = RecorderNode()
+    with ros_node(RecorderNode, args) as node:
         # Single-threaded on purpose: rclpy's MultiThreadedExecutor costs several times more per callback (measured
         # on this machine under load: < 330 vs 770-1070 raw messages/s), and a recorder that falls behind loses
         # samples once the publishers' keep-last histories move on. Stop drains by itself (_on_stop).
-        executor = SingleThreadedExecutor()
-        executor.add_node(node)
-        executor.spin()
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        if node is not None:
-            node.stop()
-            node.destroy_node()
-        rclpy.try_shutdown()
+        rclpy.spin(node, SingleThreadedExecutor())
 
 
 if __name__ == "__main__":

@@ -22,10 +22,9 @@ from typing import Optional
 import rclpy
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from geometry_msgs.msg import PoseStamped
-from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor, ParameterType
 from rclpy.action import ActionServer, CancelResponse, GoalResponse
 from rclpy.callback_groups import ReentrantCallbackGroup
-from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
+from rclpy.executors import MultiThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock
@@ -35,12 +34,15 @@ from vtap_interfaces.action import Pour
 from vtap_interfaces.msg import PackingMetrics, PlateTrajectory
 from vtap_interfaces.srv import Checkpoint, LoadScenario
 
+from vtap_ros_util.node_process import ros_node
+from vtap_ros_util.parameters import float_param, int_param, string_param
 import vtap_scenario
 from vtap_scenario import FieldError
 from vtap_sim import ros_conversions as conv
 from vtap_sim import world_builder
 from vtap_sim.experiment import POURING, READY, Experiment, PourFinished, ProgramFinished, Reading
 from vtap_sim.simulator_api import SimulatorApi
+
 
 QOS_CLOCK = QoSProfile(depth=1, reliability=ReliabilityPolicy.BEST_EFFORT, durability=DurabilityPolicy.VOLATILE)
 QOS_PARTICLES = QoSProfile(depth=2, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)
@@ -52,40 +54,29 @@ QOS_DIAGNOSTICS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE, d
 IDLE_CLOCK_PERIOD_S = 0.1  # wall time: /clock is repeated while the world is frozen, for late joiners
 
 
-def _float_param(description: str, lo: float, hi: float, read_only: bool = False) -> ParameterDescriptor:
-    return ParameterDescriptor(type=ParameterType.PARAMETER_DOUBLE, description=description, read_only=read_only,
-                               floating_point_range=[FloatingPointRange(from_value=lo, to_value=hi)])
-
-
-def _int_param(description: str, lo: int, hi: int, read_only: bool = False) -> ParameterDescriptor:
-    return ParameterDescriptor(type=ParameterType.PARAMETER_INTEGER, description=description, read_only=read_only,
-                               integer_range=[IntegerRange(from_value=lo, to_value=hi, step=1)])
-
-
 class SimulationNode(Node):
     """The simulation: one World, stepped by a physics thread, published and controlled over ROS."""
 
     def __init__(self) -> None:
         super().__init__("vtap_sim")
-        self.declare_parameter("scenario_path", "", ParameterDescriptor(
-            type=ParameterType.PARAMETER_STRING, read_only=True,
-            description="scenario YAML loaded at start-up ('' = wait for load_scenario)"))
-        self.declare_parameter("threads", 1, _int_param("engine threads, 0 = all cores (results do not depend "
-                                                        "on it)", 0, 256, read_only=True))
-        self.declare_parameter("batch_steps", 200, _int_param("engine steps per batch between ROS callbacks",
-                                                              1, 100000))
-        self.declare_parameter("real_time_factor", 0.0, _float_param(
+        self.declare_parameter("scenario_path", "", string_param(
+            "scenario YAML loaded at start-up ('' = wait for load_scenario)", read_only=True))
+        self.declare_parameter("threads", 1, int_param("engine threads, 0 = all cores (results do not depend "
+                                                       "on it)", 0, 256, read_only=True))
+        self.declare_parameter("batch_steps", 200, int_param("engine steps per batch between ROS callbacks",
+                                                             1, 100000))
+        self.declare_parameter("real_time_factor", 0.0, float_param(
             "0 = as fast as the machine allows; > 0 paces sim time to this multiple of wall time", 0.0, 1000.0))
-        self.declare_parameter("clock_publish_period_s", 0.001, _float_param(
+        self.declare_parameter("clock_publish_period_s", 0.001, float_param(
             "sim-time period of /clock and container_pose while stepping", 1e-5, 1.0))
-        self.declare_parameter("particles_publish_period_s", 0.05, _float_param(
+        self.declare_parameter("particles_publish_period_s", 0.05, float_param(
             "sim-time period of the particle cloud (a loaded scenario's outputs section overrides it)", 1e-3, 10.0))
-        self.declare_parameter("metrics_publish_period_s", 0.05, _float_param(
+        self.declare_parameter("metrics_publish_period_s", 0.05, float_param(
             "sim-time period of PackingMetrics, also sent at every reading (the scenario's outputs override it)",
             1e-3, 10.0))
-        self.declare_parameter("diagnostics_period_s", 1.0, _float_param("wall-time period of /diagnostics",
+        self.declare_parameter("diagnostics_period_s", 1.0, float_param("wall-time period of /diagnostics",
                                                                          0.1, 60.0))
-        self.declare_parameter("program_timeout_s", 60.0, _float_param(
+        self.declare_parameter("program_timeout_s", 60.0, float_param(
             "wall time a tap program may leave the world waiting at its horizon before it is abandoned", 1.0, 3600.0))
 
         self._lock = threading.RLock()
@@ -469,19 +460,5 @@ class SimulationNode(Node):
 
 
 def main(args=None) -> None:
-    rclpy.init(args=args)
-    node = SimulationNode()
-    executor = MultiThreadedExecutor(num_threads=4)
-    executor.add_node(node)
-    try:
-        executor.spin()
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        node.stop()
-        node.destroy_node()
-        rclpy.try_shutdown()
-
-
-if __name__ == "__main__":
-    main()
+    with ros_node(SimulationNode, args) as node:
+        rclpy.spin(node, MultiThreadedExecutor(num_threads=4))

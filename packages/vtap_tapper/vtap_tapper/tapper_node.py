@@ -23,16 +23,17 @@ from dataclasses import dataclass, field
 from typing import Dict, List, Optional
 
 import rclpy
-from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor, ParameterType
 from rclpy.action import ActionServer, CancelResponse, GoalResponse
 from rclpy.callback_groups import ReentrantCallbackGroup
-from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
+from rclpy.executors import MultiThreadedExecutor
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from vtap_interfaces.action import RunTaps
 from vtap_interfaces.msg import PackingMetrics, PlateTrajectory, TapReport
 
+from vtap_ros_util.node_process import ros_node
+from vtap_ros_util.parameters import float_param, string_param
 from vtap_scenario import FieldError
 from vtap_tapper import tap_report
 from vtap_tapper.goal import ValidGoal, validate_goal
@@ -40,15 +41,11 @@ from vtap_tapper.plate_plan import PlannedChunk, plan_step, taps_per_chunk
 from vtap_tapper.tap_profiles import PROFILE_NAMES
 from vtap_tapper.tap_program import Done, RunTaps as ProgramStep
 
+
 QOS_METRICS = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)
 QOS_PLATE = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)
 QOS_REPORT = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
 MATCH_TOLERANCE_S = 1e-6
-
-
-def _float_param(description: str, lo: float, hi: float) -> ParameterDescriptor:
-    return ParameterDescriptor(type=ParameterType.PARAMETER_DOUBLE, description=description,
-                               floating_point_range=[FloatingPointRange(from_value=lo, to_value=hi)])
 
 
 class ProgramError(RuntimeError):
@@ -73,18 +70,17 @@ class TapperNode(Node):
 
     def __init__(self) -> None:
         super().__init__("vtap_tapper")
-        self.declare_parameter("default_profile", "paper_3mm_4hz", ParameterDescriptor(
-            type=ParameterType.PARAMETER_STRING,
-            description="profile used when a goal leaves it empty: " + " | ".join(PROFILE_NAMES)))
-        self.declare_parameter("command_horizon_s", 0.5, _float_param(
+        self.declare_parameter("default_profile", "paper_3mm_4hz", string_param(
+            "profile used when a goal leaves it empty: " + " | ".join(PROFILE_NAMES)))
+        self.declare_parameter("command_horizon_s", 0.5, float_param(
             "how far ahead of the last reading plate motion is commanded (sim time); also sets the chunk size",
             0.05, 10.0))
-        self.declare_parameter("reading_timeout_s", 120.0, _float_param(
+        self.declare_parameter("reading_timeout_s", 120.0, float_param(
             "wall time to wait for the next reading before the program is aborted, per tap period of sim time "
             "between the two readings (a reading after a rest may take longer)", 1.0, 3600.0))
-        self.declare_parameter("clock_stable_s", 0.3, _float_param(
+        self.declare_parameter("clock_stable_s", 0.3, float_param(
             "the sim clock must stand still this long (wall time) before a program starts from it", 0.05, 10.0))
-        self.declare_parameter("gravity_mps2", 9.81, _float_param("free-fall acceleration of the drop", 0.1, 100.0))
+        self.declare_parameter("gravity_mps2", 9.81, float_param("free-fall acceleration of the drop", 0.1, 100.0))
 
         # The machine runs on the simulation's clock, whatever a params file says.
         self.set_parameters([Parameter("use_sim_time", Parameter.Type.BOOL, True)])
@@ -307,17 +303,8 @@ class TapperNode(Node):
 
 
 def main(args=None) -> None:
-    rclpy.init(args=args)
-    node = TapperNode()
-    executor = MultiThreadedExecutor(num_threads=4)
-    executor.add_node(node)
-    try:
-        executor.spin()
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        node.destroy_node()
-        rclpy.try_shutdown()
+    with ros_node(TapperNode, args) as node:
+        rclpy.spin(node, MultiThreadedExecutor(num_threads=4))
 
 
 if __name__ == "__main__":

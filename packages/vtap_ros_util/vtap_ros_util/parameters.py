@@ -1,22 +1,8 @@
-"""Small helpers shared by the recorder and the player: ROS messages as plain data, parameter descriptors."""
+"""Parameter descriptors with their types and allowed ranges, so that `ros2 param set` out of range is refused by
+rclpy with the range in the message, and `ros2 param describe` shows it."""
 from __future__ import annotations
 
-from typing import Any
-
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor, ParameterType
-
-
-def message_to_data(msg: Any) -> Any:
-    """A ROS message as dicts/lists/numbers/strings (for YAML), recursively."""
-    if hasattr(msg, "get_fields_and_field_types"):
-        return {name: message_to_data(getattr(msg, name)) for name in msg.get_fields_and_field_types()}
-    if isinstance(msg, (bytes, bytearray)):
-        return list(msg)
-    if isinstance(msg, (list, tuple)) or type(msg).__name__ in ("ndarray", "array"):
-        return [message_to_data(v) for v in msg]
-    if hasattr(msg, "item") and not isinstance(msg, (str, int, float, bool)):
-        return msg.item()
-    return msg
 
 
 def float_param(description: str, lo: float, hi: float, read_only: bool = False) -> ParameterDescriptor:

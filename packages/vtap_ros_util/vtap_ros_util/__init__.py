@@ -1,0 +1,2 @@
+"""ROS plumbing the vtap nodes share (no physics, no experiment logic): parameters.py declares parameters with their
+allowed ranges, node_process.py runs a node's process from rclpy.init to shutdown."""
