@@ -359,6 +359,44 @@ def test_the_blend_check_compares_the_blends_it_got_in_one_batch(tmp_path):
     assert rows["blend_monomodal"][3] == "1.000"
 
 
+def test_quick_table_3_1_shows_the_full_size_cases_the_cache_holds_without_running_any(tmp_path):
+    # A full-size case takes an hour or more here: one made once (by --full or on its own) shows on the quick page,
+    # compared with the paper within 0.02; the full-size cases the cache lacks are left out, not run.
+    from vtap_validate.checks import table_3_1
+    from vtap_validate.registry import QUICK, Context
+    from vtap_validate.run_cache import RunCache
+
+    cache = RunCache(tmp_path / "cache")
+    ctx = Context(mode=QUICK, cache=cache, scenarios_dir=REPO / "scenarios", out_dir=tmp_path)
+
+    def store(name, record):
+        path = cache.path_for(ctx.scenario(name))
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(json.dumps(record))
+
+    def record(phi, message="settled after 0.5 s of sim time"):
+        return {"pour": {"particle_count": 1000, "bulk_packing_fraction": phi, "bed_height_m": 0.03,
+                         "message": message}, "taps": {"bulk_packing_fraction": [phi, phi + 0.01], "tap_index": [0, 4]}}
+
+    for case in range(1, 6):
+        store(f"table3_1_case{case}_scaled", record(0.60))
+    store("table3_1_case5", record(0.6600, "settled after 0.61 s of sim time"))
+    outcome = table_3_1.run(ctx)
+    assert [c.quantity for c in outcome.comparisons] == ["Table 3-1 case 5 (full size, from the run cache): final "
+                                                         "packing"]
+    assert outcome.comparisons[0].passed and outcome.comparisons[0].measured == pytest.approx(0.66)
+    title, _, rows = outcome.tables[1]
+    assert "full size" in title and [row[:5] for row in rows] == [("5", "table3_1_case5", "0.6600", "0.6525",
+                                                                   "+0.0075")]
+    assert "case 5 at full size: settled after 0.61 s of sim time" in outcome.notes
+    store("table3_1_case5", {"error": "BlowUpError: overlap"})
+    outcome = table_3_1.run(Context(mode=QUICK, cache=RunCache(tmp_path / "cache"), scenarios_dir=REPO / "scenarios",
+                                    out_dir=tmp_path))  # a fresh cache: the first one keeps what it read
+    assert not outcome.comparisons[0].passed and "the run failed: BlowUpError" in outcome.tables[1][2][0][5]
+    assert sorted(p.name.split("-")[0] for p in (tmp_path / "cache").iterdir()) == \
+        sorted(["table3_1_case5"] + [f"table3_1_case{case}_scaled" for case in range(1, 6)])  # nothing else ran
+
+
 def test_the_long_programs_are_the_same_paired_beds_tapped_ten_times_longer(tmp_path):
     from vtap_validate.checks import tap_runs
     from vtap_validate.registry import FULL, QUICK, Context

@@ -7,11 +7,14 @@ density" covers, nor its material parameters or tap count (see the scenario file
 Full mode (the full-size scenarios, hours here) compares each case with the paper's value within 0.02. Quick mode
 runs the *_scaled scenarios (narrower cylinders, about 8 diameters deep, 4 taps): their numbers are not the paper's
 experiment, so quick mode prints the table with the differences and what explains them, and attaches no pass/fail
-to it (informational); the physics checks (wall effect, RCP, ...) carry the pass/fail in quick mode.
+to it (informational); the physics checks (wall effect, RCP, ...) carry the pass/fail in quick mode. Quick mode
+also lists the full-size cases whose runs the cache already holds (from `vtap validate --full`, or one case run on
+its own), compared within 0.02 as in full mode, without running the others.
 """
 from __future__ import annotations
 
 import math
+from typing import Dict, Sequence, Tuple
 
 from vtap_validate import correlations as corr
 from vtap_validate.checks import plotting
@@ -46,41 +49,73 @@ def _explain(case: int, s, rec, mode: str) -> str:
     return "; ".join(parts)
 
 
+def _final_packing(s, rec) -> float:
+    if run_error(rec):
+        return math.nan
+    return rec["pour"]["bulk_packing_fraction"] if s.pour_only else rec["taps"]["bulk_packing_fraction"][-1]
+
+
+def _row(case: int, label: str, name: str, s, rec, mode: str) -> Sequence[str]:
+    value = _final_packing(s, rec)
+    why = f"the run failed: {run_error(rec).split(';')[0]}" if run_error(rec) else _explain(case, s, rec, mode)
+    return (label, name, "n/a" if math.isnan(value) else f"{value:.4f}", f"{PAPER[case]:.4f}",
+            "n/a" if math.isnan(value) else f"{value - PAPER[case]:+.4f}", why)
+
+
+def _full_size_in_cache(ctx: Context) -> Dict[int, Tuple[object, dict]]:
+    """Quick mode: the full-size cases whose runs the cache holds (a `--full` suite, or one run on its own), read
+    without running anything, so that a full-size result made once shows on the quick page too."""
+    found = {}
+    for case in sorted(PAPER):
+        s = ctx.scenario(f"table3_1_case{case}")
+        rec = ctx.cache.cached(s)
+        if rec is not None:
+            found[case] = (s, rec)
+    return found
+
+
 def run(ctx: Context) -> Outcome:
     outcome = Outcome()
-    rows = []
-    ours, theirs = [], []
+    header = ("case", "scenario", "vtap", "paper", "difference", "why they differ")
     names = {case: f"table3_1_case{case}" + ("_scaled" if ctx.mode == QUICK else "") for case in sorted(PAPER)}
     scenarios = {case: ctx.scenario(name) for case, name in names.items()}
     records = dict(zip(scenarios, ctx.cache.run_many(list(scenarios.values())), strict=True))  # side by side
-    for case, name in names.items():
-        s, rec = scenarios[case], records[case]
-        if run_error(rec):
-            value = math.nan
-        else:
-            value = rec["pour"]["bulk_packing_fraction"] if s.pour_only else rec["taps"]["bulk_packing_fraction"][-1]
-        ours.append(value)
-        theirs.append(PAPER[case])
-        if ctx.mode == FULL:
+    ours = [_final_packing(scenarios[case], records[case]) for case in names]
+    theirs = [PAPER[case] for case in names]
+    rows = [_row(case, f"{case}" + (" (scaled)" if ctx.mode == QUICK else ""), name, scenarios[case], records[case],
+                 ctx.mode) for case, name in names.items()]
+    if ctx.mode == FULL:
+        for case, value in zip(names, ours, strict=True):
             outcome.comparisons.append(compare(f"Table 3-1 case {case}: final packing", value,
                                                band(PAPER[case], TOLERANCE, corr.PAPER_TABLE_3_1)))
-        why = f"the run failed: {run_error(rec).split(';')[0]}" if run_error(rec) else _explain(case, s, rec, ctx.mode)
-        rows.append((f"{case}" + (" (scaled)" if ctx.mode == QUICK else ""), name,
-                     "n/a" if math.isnan(value) else f"{value:.4f}", f"{PAPER[case]:.4f}",
-                     "n/a" if math.isnan(value) else f"{value - PAPER[case]:+.4f}", why))
-    outcome.tables.append(("Table 3-1: final packing fraction, vtap vs the paper",
-                           ("case", "scenario", "vtap", "paper", "difference", "why they differ"), rows))
+    outcome.tables.append(("Table 3-1: final packing fraction, vtap vs the paper", header, rows))
     if not any(math.isnan(v) for v in ours[2:4]):
         outcome.notes.append(f"cases 3 and 4 differ only in the number of grains (bed depth): paper case 4 - case 3 = "
                              f"{PAPER[4] - PAPER[3]:+.4f}, vtap {ours[3] - ours[2]:+.4f}")
+    full = _full_size_in_cache(ctx) if ctx.mode == QUICK else {}
     if ctx.mode == QUICK:
         outcome.notes.append("quick mode: scaled cases, informational (no pass/fail); `vtap validate --full` runs the "
                              "full-size cases (hours) and compares within 0.02")
+    if full:
+        for case, (s, rec) in full.items():
+            outcome.comparisons.append(compare(f"Table 3-1 case {case} (full size, from the run cache): final packing",
+                                               _final_packing(s, rec),
+                                               band(PAPER[case], TOLERANCE, corr.PAPER_TABLE_3_1)))
+            if not run_error(rec):
+                outcome.notes.append(f"case {case} at full size: {rec['pour']['message']}")
+        outcome.tables.append(("Table 3-1 at full size: the cases the run cache holds (not run by quick mode)", header,
+                               [_row(case, f"{case}", s.name, s, rec, FULL) for case, (s, rec) in full.items()]))
     fig, ax = plotting.figure(6.0, 3.8)
     x = list(range(1, len(ours) + 1))
-    ax.bar([i - 0.18 for i in x], theirs, width=0.36, color="0.6", label="paper (Table 3-1)")
-    ax.bar([i + 0.18 for i in x], [0.0 if math.isnan(v) else v for v in ours], width=0.36, color="tab:blue",
-           label="vtap" + (" (scaled cases)" if ctx.mode == QUICK else ""))
+    width = 0.27 if full else 0.36
+    ax.bar([i - width / 2 * (2 if full else 1) for i in x], theirs, width=width, color="0.6",
+           label="paper (Table 3-1)")
+    ax.bar([i + (0.0 if full else width / 2) for i in x], [0.0 if math.isnan(v) else v for v in ours], width=width,
+           color="tab:blue", label="vtap" + (" (scaled cases)" if ctx.mode == QUICK else ""))
+    if full:
+        values = [_final_packing(*full[case]) for case in full]
+        ax.bar([case + width for case in full], [0.0 if math.isnan(v) else v for v in values], width=width,
+               color="tab:green", label="vtap, full size (run cache)")
     ax.set_xticks(x, [f"case {i}" for i in x])
     ax.set_ylim(0.45, 0.7)
     ax.set_ylabel("final packing fraction")
