@@ -14,10 +14,24 @@
 # more than the guard, 10 % of its radius). Hertz says as much: a 7 mm grain (0.45 g) landing at 0.3 m/s on a 1 mm one
 # held by the floor compresses it by (15 m* v^2 / (16 E* sqrt(R*)))^(2/5) = 85 um = 17 % of its radius at 5e7 Pa,
 # and 7 % at 5e8 Pa (the overlap scales as E^(-2/5)). At 5e8 Pa the scaled pour settles, with 0.17 % as its largest
-# overlap; the time step is 10x smaller than at 5e6 Pa.
+# overlap; the time step is 10x smaller than at 5e6 Pa. The blow-up guard (time_step.max_overlap_ratio) is 35 % of
+# the smaller radius, as the blends' (the default is 10 %): the full-size pour falls from higher (its loose column is
+# ~17 cm tall), and with the 10 % guard and the per-class draw the engine stopped it at 0.126 s (a 1 mm grain
+# overlapped by 10.02 % of its radius; Hertz gives 18 % for a 7 mm grain landing on a held 1 mm one at 1 m/s).
 #
-# What to expect: 3-4 minutes here (2 threads, 2026-12-15: settled after 0.56 s of sim time, bulk packing 0.6395;
-# docs/validation.md). The paper reports 65.25 % for its 8597 grains.
+# Sampling and settle test (measured 2026-12-23 on the scaled variant): fill.sampling per_class gives each size its
+# share of the count (drawn from the mix, seed 35 held 0.721:0.190:0.089 by mass in the scaled bed, 0.708:0.191:0.101
+# in this one); settle.speed_quantile 0.99 ends the pour once all but the fastest 1 % of the grains are still: 1 mm
+# fines wedged in grooves roll undamped (no rolling resistance; see scenarios/blend_70_20_10_narrow.yaml) and held
+# the fastest-grain test for 0.56 s (scaled) and past 0.76 s (full size, killed after 85 min).
+#
+# What to expect: 2-3 minutes here on one thread (2026-12-23: settled after 0.30 s of sim time, bulk packing 0.6863,
+# apparent 0.5618; docs/validation.md). The bed is only 9.4 mm deep: its bulk region (2 number-mean diameters,
+# 2.4 mm, off floor and surface) is 4.6 mm thick, less than a 7 mm grain, so the bulk figure depends on where a few
+# coarse grains lie. Over seeds 35-39 (this file with only the seed changed): bulk 0.6863, 0.6610, 0.6732,
+# 0.6679, 0.6596 (mean 0.670, sd 0.011), apparent 0.5618, 0.5589, 0.5590, 0.5658, 0.5608 (sd 0.003). Seed 35 drawn
+# from the mix instead gave bulk 0.6338 (0.6395 with the fastest-grain test, settled at 0.56 s). The paper
+# reports 65.25 % for its 8597 grains (scenarios/table3_1_case5.yaml, full size).
 name: table3_1_case5_scaled
 description: >-
   Table 3-1 case 5 (scaled): 1/4/7 mm spheres (mass 10:20:70) poured into a 36 mm cylinder, no taps; paper: 65.25 %.
@@ -39,9 +53,11 @@ psd:
   mass_fractions: [0.70, 0.20, 0.10]
 fill:
   material: glass_soft
+  sampling: per_class      # each size to its share of the count (drawn from the mix: see the header)
   count: 1075
   settle:
     kinetic_energy_per_grain_j: 1.0e-9
+    speed_quantile: 0.99   # the fastest 1 % may move: fines wedged in grooves roll undamped (see the header)
     min_time_s: 0.1
     max_time_s: 3.0
 tap:
@@ -49,6 +65,7 @@ tap:
   extension_taps: 0
 time_step:
   critical_fraction: 1.0
+  max_overlap_ratio: 0.35   # as the blends': a 7 mm grain landing on a 1 mm one (see the header)
 outputs:
   particle_publish_period_s: 0.05
   metrics_period_s: 0.1
