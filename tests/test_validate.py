@@ -338,13 +338,20 @@ def test_the_blend_check_compares_the_blends_it_got_in_one_batch(tmp_path):
         def run_many(self, scenarios, require=()):
             self.calls.append([s.name for s in scenarios])
             return [{"error": "BlowUpError: overlap"} if s.name == "blend_70_20_10_broad" else
-                    {"pour": {"particle_count": 100, "bulk_packing_fraction": 0.6,
+                    {"pour": {"particle_count": 100, "bulk_packing_fraction": 0.6 + 0.001 * s.seed % 0.01,
+                              "apparent_packing_fraction": 0.55,
                               "message": f"settled after 0.{len(s.name)} s of sim time"},
-                     "taps": {"bulk_packing_fraction": [0.6, tapped[s.name]]}} for s in scenarios]
+                     "taps": {"bulk_packing_fraction": [0.6, tapped.get(s.name, math.nan)],
+                              "packing_fraction": [0.55, tapped.get(s.name, math.nan) - 0.05]}} for s in scenarios]
 
     ctx = Context(mode=QUICK, cache=Batch(), scenarios_dir=REPO / "scenarios", out_dir=tmp_path)
     outcome = blends.run(ctx)
-    assert Batch.calls == [[name for name, _ in blends.BLENDS]]
+    # one batch for the four blends, one for the extra pours: the tri-modal blends with the same seeds, no taps
+    assert Batch.calls == [[name for name, _ in blends.BLENDS],
+                           [f"{name}_pour_seed{seed}" for seed in blends.POUR_SEEDS for name, _ in blends.TRI_MODAL]]
+    extra = blends.pour_variants(ctx)
+    assert all(not s.tap.schedule and s.seed == seed and s.fill == ctx.scenario(name).fill
+               for (name, seed), s in extra.items())
     by_name = {c.quantity: c for c in outcome.comparisons}
     assert by_name["tapped packing, 70:20:10 minus 58:28:14"].measured == pytest.approx(0.02)
     assert by_name["tapped packing, 58:28:14 minus monomodal"].passed
@@ -357,6 +364,15 @@ def test_the_blend_check_compares_the_blends_it_got_in_one_batch(tmp_path):
     assert rows["blend_70_20_10_narrow"][3] == "0.699:0.200:0.100 (0.70:0.20:0.10)"
     assert rows["blend_70_20_10_broad"][3] == "0.703:0.198:0.099 (0.70:0.20:0.10)"
     assert rows["blend_monomodal"][3] == "1.000"
+    assert rows["blend_monomodal"][4:] == ("0.6040", "0.6200", "0.5500", "0.5700")  # bulk and apparent, both ends
+    # the poured packing over draws: the blend's own run, then the three seeds; a failed draw is n/a
+    draws = {row[0]: row for row in outcome.tables[1][2]}
+    assert draws["70:20:10 narrow"][1] == "51, 61, 62, 63"
+    assert draws["70:20:10 narrow"][2] == "0.6010, 0.6010, 0.6020, 0.6030"
+    assert draws["70:20:10 narrow"][3] == "0.6018 ± 0.0010"
+    assert draws["70:20:10 broad"][2].startswith("n/a, ")
+    assert "poured bulk packing, 70:20:10 minus 58:28:14, seed by seed (61, 62, 63): +0.0000, +0.0000, +0.0000" \
+        in outcome.notes
 
 
 def test_quick_table_3_1_shows_the_full_size_cases_the_cache_holds_without_running_any(tmp_path):
