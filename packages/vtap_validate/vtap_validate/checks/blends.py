@@ -37,7 +37,7 @@ for 70:20:10 does not apply.
 from __future__ import annotations
 
 import math
-from typing import Dict, Tuple
+from typing import Dict, List, Tuple
 
 from vtap_validate.checks import plotting
 from vtap_validate.comparison import at_least, compare
@@ -77,12 +77,18 @@ def run(ctx: Context) -> Outcome:
     outcome.tables.append(("Blends: packing fraction (bulk: the interior, compared; apparent: the cylinder's reading)",
                            ("blend", "scenario", "grains", "mass fractions as sampled (declared)", "bulk poured",
                             "bulk tapped", "apparent poured", "apparent tapped"), rows))
-    _pours_over_draws(ctx, outcome, dict(zip((name for name, _ in BLENDS), records, strict=True)))
+    poured = _pours_over_draws(ctx, outcome, dict(zip((name for name, _ in BLENDS), records, strict=True)))
     fig, ax = plotting.figure(6.0, 3.6)
-    ax.bar(range(len(BLENDS)), [0.0 if math.isnan(phi[n]) else phi[n] for n, _ in BLENDS], color="tab:blue")
+    ax.bar(range(len(BLENDS)), [0.0 if math.isnan(phi[n]) else phi[n] for n, _ in BLENDS], color="tab:blue",
+           label="tapped (the blend's run)")
+    for k, (name, _) in enumerate(BLENDS):
+        if name in poured:
+            ax.plot([k + 0.25] * len(poured[name]), poured[name], "o", color="tab:orange", ms=4,
+                    label="poured, each draw" if k == 1 else None)
+    ax.legend(fontsize=8, loc="lower right")
     ax.set_xticks(range(len(BLENDS)), [lbl for _, lbl in BLENDS], fontsize=8)
     ax.set_ylim(0.5, 0.8)
-    ax.set_ylabel("tapped bulk packing fraction")
+    ax.set_ylabel("bulk packing fraction")
     ax.set_title("Blends (scaled size ratio 7:2.5:1)")
     outcome.plots.append(plotting.save(fig, ctx.out_dir / "blends.png"))
     return outcome
@@ -94,20 +100,23 @@ def pour_variants(ctx: Context) -> Dict[Tuple[str, int], object]:
             for seed in POUR_SEEDS for name, _ in TRI_MODAL}
 
 
-def _pours_over_draws(ctx: Context, outcome: Outcome, main: Dict[str, dict]) -> None:
+def _pours_over_draws(ctx: Context, outcome: Outcome, main: Dict[str, dict]) -> Dict[str, List[float]]:
     """The poured packing of each tri-modal blend over several draws (its own run and POUR_SEEDS), and the paired
-    differences between blends draw by draw: how far one draw of a 30 g bed can be trusted."""
+    differences between blends draw by draw: how far one draw of a 30 g bed can be trusted. Returns each blend's
+    poured bulk packing, draw by draw."""
     variants = pour_variants(ctx)
     records = dict(zip(variants, ctx.cache.run_many(list(variants.values())), strict=True))  # side by side
     figure = {key: (math.nan, math.nan) if run_error(rec) else
               (rec["pour"]["bulk_packing_fraction"], rec["pour"]["apparent_packing_fraction"])
               for key, rec in records.items()}
     rows = []
+    bulk: Dict[str, List[float]] = {}
     for name, label in TRI_MODAL:
         own = main[name]
         draws = [(math.nan, math.nan) if run_error(own) else
                  (own["pour"]["bulk_packing_fraction"], own["pour"]["apparent_packing_fraction"])]
         draws += [figure[(name, seed)] for seed in POUR_SEEDS]
+        bulk[name] = [d[0] for d in draws]
         cells = []
         for k in (0, 1):
             values = [d[k] for d in draws]
@@ -123,6 +132,7 @@ def _pours_over_draws(ctx: Context, outcome: Outcome, main: Dict[str, dict]) -> 
             diffs = [figure[(better, seed)][k] - figure[(worse, seed)][k] for seed in POUR_SEEDS]
             outcome.notes.append(f"poured {which} packing, {what}, seed by seed ({', '.join(map(str, POUR_SEEDS))}): "
                                  + ", ".join("n/a" if math.isnan(v) else f"{v:+.4f}" for v in diffs))
+    return bulk
 
 
 def _mean_sd(values) -> str:
