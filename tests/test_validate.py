@@ -394,13 +394,14 @@ def test_quick_table_3_1_shows_the_full_size_cases_the_cache_holds_without_runni
         return {"pour": {"particle_count": 1000, "bulk_packing_fraction": phi, "bed_height_m": bed_height_m,
                          "message": message}, "taps": {"bulk_packing_fraction": [phi, phi + 0.01], "tap_index": [0, 4]}}
 
-    for case in range(1, 5):
+    for case in range(1, 4):
         store(f"table3_1_case{case}_scaled", record(0.60))
+    store("table3_1_case4_scaled", record(0.60, bed_height_m=0.018))  # 4.5 d deep: 0.5 d of bulk, said in d
     store("table3_1_case5_scaled", record(0.60, bed_height_m=0.008))  # margins 2 x 2.41 mm: 3.2 mm of bulk
     store("table3_1_case5", record(0.6600, "settled after 0.61 s of sim time"))
     outcome = table_3_1.run(ctx)
     assert "the bulk region is 3.2 mm thick, less than the largest grains (7 mm)" in outcome.tables[0][2][4][5]
-    assert "largest grains" not in outcome.tables[0][2][3][5]
+    assert "only 0.5 d thick" in outcome.tables[0][2][3][5] and "largest grains" not in outcome.tables[0][2][3][5]
     assert [c.quantity for c in outcome.comparisons] == ["Table 3-1 case 5 (full size, from the run cache): final "
                                                          "packing"]
     assert outcome.comparisons[0].passed and outcome.comparisons[0].measured == pytest.approx(0.66)

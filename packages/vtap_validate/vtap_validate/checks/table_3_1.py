@@ -43,7 +43,9 @@ def _explain(case: int, s, rec, mode: str) -> str:
             parts.append(f"{rec['taps']['tap_index'][-1]} taps only")
     m = s.measurement
     slab_m = rec["pour"]["bed_height_m"] - m.bottom_exclusion_m - m.surface_exclusion_m
-    if 0.0 < slab_m < s.psd.max_diameter_m:  # margins of 2 number-mean diameters, 95 % of the grains 1 mm fines
+    # a wide PSD: the margins are 2 number-mean diameters (case 5: 95 % of the grains are 1 mm fines), so a bulk
+    # region thick in mean diameters can be thinner than one coarse grain (equal spheres: said above, in d)
+    if 0.0 < slab_m < s.psd.max_diameter_m and s.psd.max_diameter_m > 1.5 * d:
         parts.append(f"the bulk region is {slab_m * 1e3:.1f} mm thick, less than the largest grains "
                      f"({s.psd.max_diameter_m * 1e3:.0f} mm): its packing depends on where the few of them lie")
     if case == 5:
