@@ -24,8 +24,10 @@
 # fines wedged in grooves roll undamped (no rolling resistance; see scenarios/blend_70_20_10_narrow.yaml) and held
 # the fastest-grain test for 0.56 s (scaled) and past 0.76 s (full size, killed after 85 min).
 #
-# What to expect: not run to the end here yet with these settings (started 2026-12-23; with the mixture draw and
-# the fastest-grain test it was killed at 0.76 s of sim time after 85 min on one thread).
+# What to expect: about 90 minutes on one thread (2026-12-23: 5223 s beside other runs; settled after 1.05 s of sim
+# time, bulk packing 0.6497 against the paper's 0.6525, apparent 0.5943, bed 70.8 mm deep, largest overlap 2.4 % of
+# the smaller radius; docs/validation.md). With the mixture draw and the fastest-grain test it had been killed at
+# 0.76 s of sim time after 85 min, not settled.
 # The paper reports 65.25 % for the poured bed. `vtap validate --quick` lists this case's run when the run cache
 # holds it (`vtap validate --full` runs it).
 name: table3_1_case5

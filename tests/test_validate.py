@@ -367,11 +367,16 @@ def test_the_blend_check_compares_the_blends_it_got_in_one_batch(tmp_path):
     assert rows["blend_monomodal"][4:] == ("0.6040", "0.6200", "0.5500", "0.5700")  # bulk and apparent, both ends
     # the poured packing over draws: the blend's own run, then the three seeds; a failed draw is n/a
     draws = {row[0]: row for row in outcome.tables[1][2]}
-    assert draws["70:20:10 narrow"][1] == "51, 61, 62, 63"
-    assert draws["70:20:10 narrow"][2] == "0.6010, 0.6010, 0.6020, 0.6030"
-    assert draws["70:20:10 narrow"][3] == "0.6018 ± 0.0010"
+    assert draws["70:20:10 narrow"][1] == "51, " + ", ".join(map(str, blends.POUR_SEEDS))
+    with_seeds = [0.6 + 0.001 * seed % 0.01 for seed in (51, *blends.POUR_SEEDS)]
+    assert draws["70:20:10 narrow"][2] == ", ".join(f"{v:.4f}" for v in with_seeds)
+    mean = sum(with_seeds) / len(with_seeds)
+    sd = math.sqrt(sum((v - mean) ** 2 for v in with_seeds) / (len(with_seeds) - 1))
+    assert draws["70:20:10 narrow"][3] == f"{mean:.4f} ± {sd:.4f}"
     assert draws["70:20:10 broad"][2].startswith("n/a, ")
-    assert "poured bulk packing, 70:20:10 minus 58:28:14, seed by seed (61, 62, 63): +0.0000, +0.0000, +0.0000" \
+    same_seed = ", ".join(["+0.0000"] * len(blends.POUR_SEEDS))  # the stand-in's packing depends on the seed only
+    seeds = ", ".join(map(str, blends.POUR_SEEDS))
+    assert f"poured bulk packing, 70:20:10 minus 58:28:14, seed by seed ({seeds}): {same_seed}; mean +0.0000" \
         in outcome.notes
 
 

@@ -25,14 +25,15 @@ fill.sampling: per_class, which draws each mode to its own share (within half a 
 One draw is still one bed: which grains land where in the interior of a 36 mm cylinder with ~50 coarse grains of
 7 mm moves its packing by about 0.01-0.02 from seed to seed. The second table therefore pours each tri-modal blend
 again with POUR_SEEDS (pour only: the taps are what makes a run cost ~40 min here) and the notes give the
-differences seed by seed. Measured (session 16, docs/validation.md): 58:28:14 pours denser than 70:20:10 in every
-draw. That does not contradict the paper, whose claim is for the size ratio 35:5:1: a coarse share of ~70 % is
-optimal when each finer mode fills the voids of the coarser one without pushing its grains apart (Furnas 1931: a
-0.64 packing of coarse grains with its voids filled by fines is 1 / (1 + 0.36) = 74 % coarse by volume). A sphere
-passes the triangular window between three touching spheres only below 2/sqrt(3) - 1 = 0.155 of their diameter. At
-35:5:1 the medium and the fine grains both pass the coarse grains' windows (5/35 = 0.14) and fill their voids; at
-7:2.5:1 the medium grains do not (2.5/7 = 0.36), they wedge the coarse grains apart, and the void-filling argument
-for 70:20:10 does not apply.
+differences seed by seed with their mean and its standard error. Measured (session 16, docs/validation.md, six
+paired draws): 58:28:14 pours denser than 70:20:10, in the apparent packing in every draw and in the bulk packing in
+all but one, by many standard errors; broad minus narrow is not resolved. That does not contradict the paper, whose
+claim is for the size ratio 35:5:1: a coarse share of ~70 % is optimal when each finer mode fills the voids of the
+coarser one without pushing its grains apart (Furnas 1931: a 0.64 packing of coarse grains with its voids filled by
+fines is 1 / (1 + 0.36) = 74 % coarse by volume). A sphere passes the triangular window between three touching
+spheres only below 2/sqrt(3) - 1 = 0.155 of their diameter. At 35:5:1 the medium and the fine grains both pass the
+coarse grains' windows (5/35 = 0.14) and fill their voids; at 7:2.5:1 the medium grains do not (2.5/7 = 0.36), they
+wedge the coarse grains apart, and the void-filling argument for 70:20:10 does not apply.
 """
 from __future__ import annotations
 
@@ -49,7 +50,7 @@ BLENDS = (("blend_monomodal", "monomodal 4 mm"), ("blend_58_28_14_narrow", "58:2
 PAPER = "Ferrez et al., section 1"
 # More draws of the tri-modal pours, pour only (their taps cost ~40 min a run here): the same three seeds for each
 # blend, so that the differences between blends are paired draw by draw.
-POUR_SEEDS = (61, 62, 63)
+POUR_SEEDS = (61, 62, 63, 64, 65, 66)
 TRI_MODAL = BLENDS[1:]
 
 
@@ -131,8 +132,19 @@ def _pours_over_draws(ctx: Context, outcome: Outcome, main: Dict[str, dict]) -> 
         for k, which in ((0, "bulk"), (1, "apparent")):
             diffs = [figure[(better, seed)][k] - figure[(worse, seed)][k] for seed in POUR_SEEDS]
             outcome.notes.append(f"poured {which} packing, {what}, seed by seed ({', '.join(map(str, POUR_SEEDS))}): "
-                                 + ", ".join("n/a" if math.isnan(v) else f"{v:+.4f}" for v in diffs))
+                                 + ", ".join("n/a" if math.isnan(v) else f"{v:+.4f}" for v in diffs)
+                                 + f"; mean {_mean_se(diffs)}")
     return bulk
+
+
+def _mean_se(values) -> str:
+    """Mean ± its standard error, and how many standard errors the mean is from zero."""
+    values = [v for v in values if not math.isnan(v)]
+    if len(values) < 2:
+        return "n/a"
+    mean = sum(values) / len(values)
+    se = math.sqrt(sum((v - mean) ** 2 for v in values) / (len(values) - 1) / len(values))
+    return f"{mean:+.4f} ± {se:.4f} (standard error; {mean / se:+.1f} of them)" if se > 0 else f"{mean:+.4f}"
 
 
 def _mean_sd(values) -> str:
