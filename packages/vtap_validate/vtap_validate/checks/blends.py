@@ -38,9 +38,11 @@ wedge the coarse grains apart, and the void-filling argument for 70:20:10 does n
 from __future__ import annotations
 
 import math
+import statistics
 from typing import Dict, List, Tuple
 
 from vtap_validate.checks import plotting
+from vtap_validate.checks.tap_runs import paired_difference
 from vtap_validate.comparison import at_least, compare
 from vtap_validate.registry import FULL, QUICK, Check, Context, Outcome
 from vtap_validate.run_cache import run_error, variant
@@ -48,8 +50,8 @@ from vtap_validate.run_cache import run_error, variant
 BLENDS = (("blend_monomodal", "monomodal 4 mm"), ("blend_58_28_14_narrow", "58:28:14 narrow"),
           ("blend_70_20_10_narrow", "70:20:10 narrow"), ("blend_70_20_10_broad", "70:20:10 broad"))
 PAPER = "Ferrez et al., section 1"
-# More draws of the tri-modal pours, pour only (their taps cost ~40 min a run here): the same three seeds for each
-# blend, so that the differences between blends are paired draw by draw.
+# More draws of the tri-modal pours, pour only (their taps cost ~40 min a run here): the same seeds for each blend,
+# so that the differences between blends are paired draw by draw.
 POUR_SEEDS = (61, 62, 63, 64, 65, 66)
 TRI_MODAL = BLENDS[1:]
 
@@ -130,30 +132,21 @@ def _pours_over_draws(ctx: Context, outcome: Outcome, main: Dict[str, dict]) -> 
     for better, worse, what in (("blend_70_20_10_narrow", "blend_58_28_14_narrow", "70:20:10 minus 58:28:14"),
                                 ("blend_70_20_10_broad", "blend_70_20_10_narrow", "broad minus narrow 70:20:10")):
         for k, which in ((0, "bulk"), (1, "apparent")):
-            diffs = [figure[(better, seed)][k] - figure[(worse, seed)][k] for seed in POUR_SEEDS]
+            low = [figure[(worse, seed)][k] for seed in POUR_SEEDS]
+            high = [figure[(better, seed)][k] for seed in POUR_SEEDS]
+            mean, se = paired_difference(low, high)
+            mean_text = "n/a" if math.isnan(mean) else f"{mean:+.4f}" + (
+                f" ± {se:.4f} (standard error; {mean / se:+.1f} of them)" if se > 0 else "")
             outcome.notes.append(f"poured {which} packing, {what}, seed by seed ({', '.join(map(str, POUR_SEEDS))}): "
-                                 + ", ".join("n/a" if math.isnan(v) else f"{v:+.4f}" for v in diffs)
-                                 + f"; mean {_mean_se(diffs)}")
+                                 + ", ".join("n/a" if math.isnan(h - w) else f"{h - w:+.4f}"
+                                             for w, h in zip(low, high, strict=True)) + f"; mean {mean_text}")
     return bulk
 
 
-def _mean_se(values) -> str:
-    """Mean ± its standard error, and how many standard errors the mean is from zero."""
-    values = [v for v in values if not math.isnan(v)]
-    if len(values) < 2:
-        return "n/a"
-    mean = sum(values) / len(values)
-    se = math.sqrt(sum((v - mean) ** 2 for v in values) / (len(values) - 1) / len(values))
-    return f"{mean:+.4f} ± {se:.4f} (standard error; {mean / se:+.1f} of them)" if se > 0 else f"{mean:+.4f}"
-
-
 def _mean_sd(values) -> str:
+    """Mean ± sample standard deviation of the draws that have a figure."""
     values = [v for v in values if not math.isnan(v)]
-    if len(values) < 2:
-        return "n/a"
-    mean = sum(values) / len(values)
-    sd = math.sqrt(sum((v - mean) ** 2 for v in values) / (len(values) - 1))
-    return f"{mean:.4f} ± {sd:.4f}"
+    return f"{statistics.mean(values):.4f} ± {statistics.stdev(values):.4f}" if len(values) > 1 else "n/a"
 
 
 def sampled_mass_fractions(scenario) -> str:
