@@ -31,6 +31,9 @@
 # compares them; docs/validation.md); a 30 g bed holds its modes' mass fractions only to about +-0.1 (~50 coarse
 # grains), so each comparison was also one of two draws: hence sampling: per_class. With speed_quantile 0.99 the
 # pour ends once all but the fastest 1 % of the grains are below 0.05 m/s.
+# Found at this scaled size ratio (six paired pour draws, 2026-12-23, docs/validation.md): 58:28:14 pours denser
+# than 70:20:10 (apparent packing -0.016 +- 0.001 for 70:20:10 minus 58:28:14), likely because 2.5 mm grains do not
+# pass the windows between 7 mm ones (the paper's 35:5:1 medium grains pass); broad minus narrow is not resolved.
 name: blend_70_20_10_narrow
 description: >-
   Blend (scaled): the paper's optimal tri-modal mass ratio 70:20:10, narrow (nearly discrete) fractions; sizes 7 / 2.5 / 1 mm in a 36 mm cylinder, 4 taps at 3 mm / 4 Hz.
