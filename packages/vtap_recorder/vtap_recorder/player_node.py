@@ -29,7 +29,6 @@ from vtap_recorder import qos as qos_util
 from vtap_ros_util.node_process import ros_node
 from vtap_ros_util.parameters import bool_param, float_param, int_param, string_param, strings_param
 
-
 CLOCK_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.BEST_EFFORT, durability=DurabilityPolicy.VOLATILE)
 
 

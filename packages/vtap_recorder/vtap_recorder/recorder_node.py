@@ -44,7 +44,6 @@ from vtap_recorder.plain_data import message_to_data
 from vtap_ros_util.node_process import ros_node
 from vtap_ros_util.parameters import bool_param, float_param, int_param, string_param, strings_param
 
-
 DEFAULT_INCLUDE = ["/clock", "/diagnostics", "/rosout", "/vtap/.*"]
 TAP_REPORT_TOPIC = "/vtap/tap_report"
 BAG_NAME = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_.\-]{0,199}")

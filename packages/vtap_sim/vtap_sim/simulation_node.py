@@ -43,7 +43,6 @@ from vtap_sim import world_builder
 from vtap_sim.experiment import POURING, READY, Experiment, PourFinished, ProgramFinished, Reading
 from vtap_sim.simulator_api import SimulatorApi
 
-
 QOS_CLOCK = QoSProfile(depth=1, reliability=ReliabilityPolicy.BEST_EFFORT, durability=DurabilityPolicy.VOLATILE)
 QOS_PARTICLES = QoSProfile(depth=2, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)
 QOS_METRICS = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)
@@ -462,3 +461,7 @@ class SimulationNode(Node):
 def main(args=None) -> None:
     with ros_node(SimulationNode, args) as node:
         rclpy.spin(node, MultiThreadedExecutor(num_threads=4))
+
+
+if __name__ == "__main__":
+    main()

@@ -41,7 +41,6 @@ from vtap_tapper.plate_plan import PlannedChunk, plan_step, taps_per_chunk
 from vtap_tapper.tap_profiles import PROFILE_NAMES
 from vtap_tapper.tap_program import Done, RunTaps as ProgramStep
 
-
 QOS_METRICS = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)
 QOS_PLATE = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)
 QOS_REPORT = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
