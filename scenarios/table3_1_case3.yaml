@@ -8,9 +8,12 @@
 # 12 taps (3 s).
 #
 # Material: glass-like spheres (2500 kg/m^3, restitution 0.5, friction 0.5) with Young's modulus softened to 5e6 Pa
-# for a usable time step (as scenarios/tiny.yaml). The engine stops a run whose overlap exceeds 10 % of the smaller
-# radius; vtap validate records the largest overlap of the settled bed (1.0-2.4 % in the scaled runs,
-# docs/validation.md).
+# for a usable time step (as scenarios/tiny.yaml). The engine stops a run whose overlap exceeds
+# time_step.max_overlap_ratio of the smaller radius: 35 % here (10 % in the scaled variants). At full size the
+# insertion column is ~0.2 m tall and its upper grains land on the bed at up to ~2 m/s; two 4 mm grains at 5e6 Pa
+# overlap 9 % of the radius at 1 m/s and 16 % at 2 m/s (Hertz), and a 10 % guard stopped the pours of cases 3 and 4
+# 0.14 s in (measured 2026-12-23). vtap validate records the largest overlap of the settled bed (1.0-2.4 % in the
+# scaled runs, docs/validation.md).
 #
 # What to expect: hours on a 2-core machine (vtap validate --full runs it; --quick uses table3_1_case3_scaled). The
 # paper reports 60.91 %; our figure is the bulk packing fraction after the last tap (away from the wall, floor and
@@ -50,6 +53,7 @@ tap:
   max_taps: 12
 time_step:
   critical_fraction: 1.0
+  max_overlap_ratio: 0.35   # grains landing from the tall insertion column (see the header)
 outputs:
   particle_publish_period_s: 0.05
   metrics_period_s: 0.1

@@ -458,15 +458,18 @@ def test_the_long_programs_are_the_same_paired_beds_tapped_ten_times_longer(tmp_
     assert [e.seeds for e in full.values()] == [(41,), (42,)]
 
 
-def _law_record(name: str, seed: int, schedule, late_shift: float) -> dict:
-    # a stretched-exponential curve read at the schedule's counts; its late readings shifted by late_shift
+def _law_record(name: str, seed: int, schedule, late_shift: float, bulk_late_shift: float = 0.0) -> dict:
+    # a stretched-exponential curve read at the schedule's counts; its late readings shifted by late_shift, the
+    # interior's (bulk, 0.06 denser than the reading) by bulk_late_shift
     import numpy as np
 
     n = np.array([0] + list(schedule), dtype=float)
     phi = 0.64 - 0.09 * np.exp(-(n / 30.0) ** 0.7) + 0.0005 * (seed % 3)
-    phi = phi + np.where(n >= n.max() / 2, late_shift, 0.0)
+    late = n >= n.max() / 2
+    bulk = phi + 0.06 + np.where(late, bulk_late_shift, 0.0)
+    phi = phi + np.where(late, late_shift, 0.0)
     return {"scenario": name, "pour": {"seed": seed}, "report": {"reading_taps": [int(k) for k in n[1:]]},
-            "taps": {"tap_index": n.tolist(), "packing_fraction": phi.tolist()}}
+            "taps": {"tap_index": n.tolist(), "packing_fraction": phi.tolist(), "bulk_packing_fraction": bulk.tolist()}}
 
 
 @pytest.mark.parametrize("late_shift, rises", [(0.004, True), (-0.004, False)])
@@ -474,6 +477,7 @@ def test_the_compaction_check_compares_the_late_readings_of_the_long_programs(tm
     # The check on records it is handed: both drops follow the same stretched exponential over the scaled
     # program; over the long program the 14 mm beds' readings from half the program on are shifted by late_shift
     # (with a seed-to-seed jitter of 0.001): resolved up or down, the late-program comparison alone follows it.
+    # Their interior (bulk) is 0.002 denser late (same jitter), whichever way the reading goes: a note only.
     from vtap_validate.checks import compaction_law
     from vtap_validate.registry import QUICK, Context
 
@@ -481,10 +485,11 @@ def test_the_compaction_check_compares_the_late_readings_of_the_long_programs(tm
         def run_many(self, scenarios, require=()):
             out = []
             for s in scenarios:
-                shift = 0.0
+                shift = bulk_shift = 0.0
                 if "long" in s.name and "method1" in s.name:
-                    shift = late_shift + 0.001 * ((s.seed % 2) - 0.5)
-                out.append(_law_record(s.name, s.seed, s.tap.schedule, shift))
+                    jitter = 0.001 * ((s.seed % 2) - 0.5)
+                    shift, bulk_shift = late_shift + jitter, 0.002 + jitter
+                out.append(_law_record(s.name, s.seed, s.tap.schedule, shift, bulk_shift))
             return out
 
     ctx = Context(mode=QUICK, cache=Batch(), scenarios_dir=REPO / "scenarios", out_dir=tmp_path)
@@ -499,6 +504,10 @@ def test_the_compaction_check_compares_the_late_readings_of_the_long_programs(tm
     assert any(c.quantity.startswith("apparent packing after 40 taps") for c in outcome.comparisons)
     assert (tmp_path / "compaction_law_long.png").stat().st_size > 0
     assert any(t[0].startswith("Compaction-law fits to the mean of the long programs") for t in outcome.tables)
+    interior, = [m for m in outcome.notes if m.startswith("bulk packing (the interior")]
+    assert "400-tap program, 14 mm minus 3 mm drop" in interior, interior
+    assert "(not checked): +0.0020 +/- 0.0002 (+8.94 sigma);" in interior, interior
+    assert not any(c.quantity.startswith("bulk packing") for c in outcome.comparisons)
 
 
 def test_a_long_pour_prints_a_status_line_at_most_every_so_often():

@@ -18,7 +18,9 @@ nothing about the drops. With one run per method (full mode) a difference is onl
 Caveat: over very many taps the reversible steady state of vibrated beds is denser at *lower* intensity (Nowak et al.
 1998); within a pharmacopoeia-length program the stronger drop is expected to compact further, which is what is
 checked. The compaction laws fitted to the long mean curves are listed, not checked (a curve that rises and falls
-back, as the reversible branch would have it, is no compaction law).
+back, as the reversible branch would have it, is no compaction law). The notes give the late comparison once more
+on the bulk packing fraction of the same beds, not checked: the reading covers the whole bed, the bulk region only
+its interior, so the two tell whether the drops differ inside the bed or only in the wall zone, floor and surface.
 """
 from __future__ import annotations
 
@@ -142,6 +144,8 @@ def _late_program(ctx: Context, outcome: Outcome) -> None:
         diff, se = float(late14.mean() - late3.mean()), math.nan
         note = f"{late14.mean():.4f} (14 mm, seeds {high.seeds}) vs {late3.mean():.4f} (3 mm, seeds {low.seeds})"
     outcome.comparisons.append(_rise(quantity, diff, se, note))
+    if paired(low, high):
+        outcome.notes.append(_late_interior(low, high, last))
     if paired(low, high) and np.array_equal(n3, n14) and len(low.seeds) > 1:
         # the difference at every count: where the two drops part, and which way (a crossing shows here)
         steps = [paired_difference(each3[:, i], each14[:, i]) for i in range(1, n3.size)]
@@ -167,6 +171,20 @@ def _late_program(ctx: Context, outcome: Outcome) -> None:
     ax.axvspan(last / 2.0, last, color="0.9", zorder=0, label="late readings (checked)")
     plotting.tap_axes(ax, "apparent packing fraction (at rest)", f"Long tap programs, paired beds ({ctx.mode})")
     outcome.plots.append(plotting.save(fig, ctx.out_dir / "compaction_law_long.png"))
+
+
+def _late_interior(low: Ensemble, high: Ensemble, last: int) -> str:
+    """The same late comparison on the bulk packing fraction: whether the interior tells the drops apart, or only the
+    layers the reading includes and the bulk region leaves out (wall zone, floor, surface; the same grains in both)."""
+    (n3, bulk3), (n14, bulk14) = low.curves("bulk_packing_fraction"), high.curves("bulk_packing_fraction")
+    late3 = late_packing(n3[n3 <= last], bulk3[:, n3 <= last])
+    late14 = late_packing(n14[n14 <= last], bulk14[:, n14 <= last])
+    diff, se = paired_difference(late3, late14)
+    spread = f"{diff:+.4f} +/- {se:.4f} ({diff / se:+.2f} sigma)" if math.isfinite(se) and se > 0 else f"{diff:+.4f}"
+    beds = ", ".join(f"{d:+.4f}" for d in late14 - late3)
+    return (f"bulk packing (the interior, away from wall, floor and surface) late in the {last}-tap program, 14 mm minus "
+            f"3 mm drop, same readings and beds (not checked): {spread}; beds {beds}; mean {late3.mean():.4f} (3 mm), "
+            f"{late14.mean():.4f} (14 mm)")
 
 
 def _plot_ensemble(ax, ens: Ensemble, colour: str) -> None:
