@@ -397,29 +397,38 @@ def test_quick_table_3_1_shows_the_full_size_cases_the_cache_holds_without_runni
 
     def record(phi, message="settled after 0.5 s of sim time", bed_height_m=0.03):
         return {"pour": {"particle_count": 1000, "bulk_packing_fraction": phi, "bed_height_m": bed_height_m,
-                         "message": message}, "taps": {"bulk_packing_fraction": [phi, phi + 0.01], "tap_index": [0, 4]}}
+                         "message": message}, "taps": {"bulk_packing_fraction": [phi, phi + 0.01], "tap_index": [0, 4],
+                                                       "message": "schedule complete after 4 taps"}}
 
     for case in range(1, 4):
         store(f"table3_1_case{case}_scaled", record(0.60))
     store("table3_1_case4_scaled", record(0.60, bed_height_m=0.018))  # 4.5 d deep: 0.5 d of bulk, said in d
     store("table3_1_case5_scaled", record(0.60, bed_height_m=0.008))  # margins 2 x 2.41 mm: 3.2 mm of bulk
     store("table3_1_case5", record(0.6600, "settled after 0.61 s of sim time"))
+    store("table3_1_case3", record(0.5800))  # tapped: 0.5900 after the last tap, 0.0191 short of the paper
+    store("table3_1_case4", record(0.6200))
     outcome = table_3_1.run(ctx)
     assert "the bulk region is 3.2 mm thick, less than the largest grains (7 mm)" in outcome.tables[0][2][4][5]
     assert "only 0.5 d thick" in outcome.tables[0][2][3][5] and "largest grains" not in outcome.tables[0][2][3][5]
-    assert [c.quantity for c in outcome.comparisons] == ["Table 3-1 case 5 (full size, from the run cache): final "
-                                                         "packing"]
-    assert outcome.comparisons[0].passed and outcome.comparisons[0].measured == pytest.approx(0.66)
+    assert [c.quantity for c in outcome.comparisons] == [f"Table 3-1 case {case} (full size, from the run cache): "
+                                                         "final packing" for case in (3, 4, 5)]
+    assert [c.passed for c in outcome.comparisons] == [True, True, True]
+    assert [c.measured for c in outcome.comparisons] == pytest.approx([0.59, 0.63, 0.66])
     title, _, rows = outcome.tables[1]
-    assert "full size" in title and [row[:5] for row in rows] == [("5", "table3_1_case5", "0.6600", "0.6525",
-                                                                   "+0.0075")]
-    assert "case 5 at full size: settled after 0.61 s of sim time" in outcome.notes
+    assert "full size" in title and [row[:5] for row in rows] == [
+        ("3", "table3_1_case3", "0.5900", "0.6091", "-0.0191"), ("4", "table3_1_case4", "0.6300", "0.6270", "+0.0030"),
+        ("5", "table3_1_case5", "0.6600", "0.6525", "+0.0075")]
+    assert "case 5 at full size: settled after 0.61 s of sim time" in outcome.notes  # poured only: no taps said
+    assert ("case 3 at full size: settled after 0.5 s of sim time; poured bulk packing 0.5800, schedule complete "
+            "after 4 taps") in outcome.notes
+    assert "cases 3 and 4 at full size: vtap case 4 - case 3 = +0.0400 (paper +0.0179)" in outcome.notes
     store("table3_1_case5", {"error": "BlowUpError: overlap"})
     outcome = table_3_1.run(Context(mode=QUICK, cache=RunCache(tmp_path / "cache"), scenarios_dir=REPO / "scenarios",
                                     out_dir=tmp_path))  # a fresh cache: the first one keeps what it read
-    assert not outcome.comparisons[0].passed and "the run failed: BlowUpError" in outcome.tables[1][2][0][5]
-    assert sorted(p.name.split("-")[0] for p in (tmp_path / "cache").iterdir()) == \
-        sorted(["table3_1_case5"] + [f"table3_1_case{case}_scaled" for case in range(1, 6)])  # nothing else ran
+    assert not outcome.comparisons[-1].passed and "the run failed: BlowUpError" in outcome.tables[1][2][-1][5]
+    # nothing else ran
+    assert sorted(p.name.split("-")[0] for p in (tmp_path / "cache").iterdir()) == sorted(
+        [f"table3_1_case{case}" for case in (3, 4, 5)] + [f"table3_1_case{case}_scaled" for case in range(1, 6)])
 
 
 def test_the_long_programs_are_the_same_paired_beds_tapped_ten_times_longer(tmp_path):

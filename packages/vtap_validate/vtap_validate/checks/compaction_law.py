@@ -182,9 +182,9 @@ def _late_interior(low: Ensemble, high: Ensemble, last: int) -> str:
     diff, se = paired_difference(late3, late14)
     spread = f"{diff:+.4f} +/- {se:.4f} ({diff / se:+.2f} sigma)" if math.isfinite(se) and se > 0 else f"{diff:+.4f}"
     beds = ", ".join(f"{d:+.4f}" for d in late14 - late3)
-    return (f"bulk packing (the interior, away from wall, floor and surface) late in the {last}-tap program, 14 mm minus "
-            f"3 mm drop, same readings and beds (not checked): {spread}; beds {beds}; mean {late3.mean():.4f} (3 mm), "
-            f"{late14.mean():.4f} (14 mm)")
+    return (f"bulk packing (the interior, away from wall, floor and surface) late in the {last}-tap program, "
+            f"14 mm minus 3 mm drop, same readings and beds (not checked): {spread}; beds {beds}; mean "
+            f"{late3.mean():.4f} (3 mm), {late14.mean():.4f} (14 mm)")
 
 
 def _plot_ensemble(ax, ens: Ensemble, colour: str) -> None:

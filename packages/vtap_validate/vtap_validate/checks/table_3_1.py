@@ -109,7 +109,13 @@ def run(ctx: Context) -> Outcome:
                                                _final_packing(s, rec),
                                                band(PAPER[case], TOLERANCE, corr.PAPER_TABLE_3_1)))
             if not run_error(rec):
-                outcome.notes.append(f"case {case} at full size: {rec['pour']['message']}")
+                taps = "" if s.pour_only else (f"; poured bulk packing {rec['pour']['bulk_packing_fraction']:.4f}, "
+                                               f"{rec['taps']['message']}")
+                outcome.notes.append(f"case {case} at full size: {rec['pour']['message']}{taps}")
+        if {3, 4} <= full.keys() and not any(run_error(full[c][1]) for c in (3, 4)):
+            outcome.notes.append(f"cases 3 and 4 at full size: vtap case 4 - case 3 = "
+                                 f"{_final_packing(*full[4]) - _final_packing(*full[3]):+.4f} (paper "
+                                 f"{PAPER[4] - PAPER[3]:+.4f})")
         outcome.tables.append(("Table 3-1 at full size: the cases the run cache holds (not run by quick mode)", header,
                                [_row(case, f"{case}", s.name, s, rec, FULL) for case, (s, rec) in full.items()]))
     fig, ax = plotting.figure(6.0, 3.8)
