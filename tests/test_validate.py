@@ -322,6 +322,36 @@ def test_the_rcp_check_taps_a_wide_bed_and_the_same_program_on_the_usp_cylinder(
     assert wide.fill.count / narrow.fill.count == pytest.approx(widening ** 2)
 
 
+def test_quick_rcp_bounds_the_full_size_4mm_cases_the_cache_holds_and_runs_none(tmp_path):
+    # Quick mode bounds the scaled 4 mm cases it runs, and the full-size ones a run made once left in the cache
+    # (an hour each here): read, never run; a failed full-size run is left out (table_3_1 reports it).
+    from vtap_validate.checks import random_close_packing as rcp
+    from vtap_validate.registry import QUICK, Context
+    from vtap_validate.run_cache import RunCache
+
+    cache = RunCache(tmp_path / "cache")
+    ctx = Context(mode=QUICK, cache=cache, scenarios_dir=REPO / "scenarios", out_dir=tmp_path)
+
+    def store(name, record):
+        path = cache.path_for(ctx.scenario(name))
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(json.dumps(record))
+
+    def record(phi):
+        return {"pour": {"bulk_packing_fraction": phi}, "taps": {"bulk_packing_fraction": [phi, phi + 0.02],
+                                                                   "tap_index": [0, 12]}}
+
+    store("table3_1_case3_scaled", record(0.59))
+    store("table3_1_case4_scaled", record(0.60))
+    store("table3_1_case3", record(0.61))
+    store("table3_1_case4", {"error": "BlowUpError: overlap"})
+    runs = rcp.mono_table_runs(ctx)
+    assert [label for label, _ in runs] == ["Table 3-1 case 3 (4 mm)", "Table 3-1 case 4 (4 mm)",
+                                            "Table 3-1 case 3 (4 mm), full size (run cache)"]
+    assert [r["taps"]["bulk_packing_fraction"][-1] for _, r in runs] == pytest.approx([0.61, 0.62, 0.63])
+    assert len(list((tmp_path / "cache").iterdir())) == 4  # nothing ran
+
+
 def test_the_blend_check_compares_the_blends_it_got_in_one_batch(tmp_path):
     # The blends' runs take ~50 min each here: the check's logic is tested on records it is handed (a stand-in
     # for the cache's run_many, one call for all four so that --jobs runs them side by side); a run the engine

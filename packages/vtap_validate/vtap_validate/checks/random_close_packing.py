@@ -11,8 +11,9 @@ compact, and the asymptote of the stretched exponential fitted to its curve must
 The pharmacopoeia's beds are narrower (D/d = 8): their interior holds about 75 grains, so one bed's reading is a
 sample that scatters by about +/- 0.01 from bed to bed and tap to tap (single readings pass 0.65 at times), and it
 lies within the few diameters next to the wall that the wall orders into shells (Mueller 1992). For them (the mean
-curve of tap_runs.curve_ensembles: 8 beds per method, 40 taps) and for the paper's 4 mm cases 3 and 4 (4 taps)
-only the bound and the compaction are checked; the table gives the largest reading of any single bed beside the
+curve of tap_runs.curve_ensembles: 8 beds per method, 40 taps) and for the paper's 4 mm cases 3 and 4 (4 taps;
+quick mode adds their full-size runs, 12 taps, when the run cache holds them) only the bound and the compaction are
+checked; the table gives the largest reading of any single bed beside the
 mean's. The same 150-tap program on the USP cylinder is shown beside the wide bed (not checked), and the radial
 packing profiles of both after the last tap are plotted (vtap_validate.radial). The 40-tap curves' fitted
 asymptotes are listed, not checked: that program stops short of its plateau. So are the same beds' 400-tap programs
@@ -34,7 +35,7 @@ from vtap_validate.checks.tap_runs import (curve, curve_ensembles, curve_variant
                                            run_named)
 from vtap_validate.comparison import at_least, at_most, compare, in_range
 from vtap_validate.registry import FULL, QUICK, Check, Context, Outcome
-from vtap_validate.run_cache import require_ok, variant
+from vtap_validate.run_cache import require_ok, run_error, variant
 
 MONO_TABLE_CASES = (("table3_1_case3", "Table 3-1 case 3 (4 mm)"), ("table3_1_case4", "Table 3-1 case 4 (4 mm)"))
 FRICTION_PROBE_BASE = "usp616_method2_scaled"  # the probe's bed and drop (scaled in both modes: minutes)
@@ -131,8 +132,8 @@ def run(ctx: Context) -> Outcome:
         outcome.notes.append(f"{label}: largest single-bed bulk reading {each.max():.4f}, the beds' largest "
                              f"{', '.join(f'{v:.4f}' for v in each.max(axis=1))}; crystal-like after the last tap "
                              f"{min(crystal):.1%}-{max(crystal):.1%} of the interior")
-    for base, label in MONO_TABLE_CASES:
-        n, phi = curve(run_named(ctx, base), key)
+    for label, record in mono_table_runs(ctx):
+        n, phi = curve(record, key)
         outcome.comparisons += [compare(f"{label}: largest bulk packing over {int(n[-1])} taps", float(phi.max()),
                                         bound),
                                 compare(f"{label}: compaction, last minus poured bulk packing",
@@ -171,6 +172,18 @@ def run(ctx: Context) -> Outcome:
     outcome.plots.append(plotting.save(fig, ctx.out_dir / "random_close_packing.png"))
     outcome.plots.append(_radial_plot(ctx, ((wide_label, wide), (narrow_label, narrow))))
     return outcome
+
+
+def mono_table_runs(ctx: Context):
+    """[(label, record)] of the paper's 4 mm cases: the mode's own runs, and in quick mode also the full-size runs the
+    cache holds (read, never run: an hour each here; a failed one is left out, table_3_1 reports it)."""
+    runs = [(label, run_named(ctx, base)) for base, label in MONO_TABLE_CASES]
+    if ctx.mode == QUICK:
+        for base, label in MONO_TABLE_CASES:
+            record = ctx.cache.cached(ctx.scenario(base))
+            if record is not None and not run_error(record):
+                runs.append((f"{label}, full size (run cache)", record))
+    return runs
 
 
 def _radial_plot(ctx: Context, runs):
