@@ -15,9 +15,12 @@
 # 0.14 s in (measured 2026-12-23). vtap validate records the largest overlap of the settled bed (1.0-2.4 % in the
 # scaled runs, docs/validation.md).
 #
-# What to expect: hours on a 2-core machine (vtap validate --full runs it; --quick uses table3_1_case3_scaled). The
-# paper reports 60.91 %; our figure is the bulk packing fraction after the last tap (away from the wall, floor and
-# surface), compared in docs/validation.md.
+# What to expect: about 35 min on one thread here (vtap validate --full runs it; --quick uses table3_1_case3_scaled and
+# lists this case when the run cache holds it). Measured 2026-12-23 (seed 33, 2007 s on one thread beside another
+# run): settled after 0.56 s of sim time, bed 104 mm deep, bulk packing 0.6011 poured, 0.6159 / 0.6214 / 0.6245 after
+# 4 / 8 / 12 taps (apparent 0.5749 -> 0.5987), against the paper's 60.91 %: +0.0154, inside the 0.02 band. Largest
+# overlap of the tapped bed 5.0 % of the radius (the soft modulus under a 104 mm column). The paper's case 3 is
+# 1.8 points looser than its shallower case 4; ours are equal (case 4: 0.6246): not explained.
 name: table3_1_case3
 description: >-
   Table 3-1 case 3 (full size): 4 mm spheres in a 100 mm cylinder, about 14k grains, tapped; paper: 60.91 %.

@@ -15,9 +15,11 @@
 # 0.14 s in (measured 2026-12-23). vtap validate records the largest overlap of the settled bed (1.0-2.4 % in the
 # scaled runs, docs/validation.md).
 #
-# What to expect: hours on a 2-core machine (vtap validate --full runs it; --quick uses table3_1_case4_scaled). The
-# paper reports 62.70 %; our figure is the bulk packing fraction after the last tap (away from the wall, floor and
-# surface), compared in docs/validation.md.
+# What to expect: about 20 min on one thread here (vtap validate --full runs it; --quick uses table3_1_case4_scaled and
+# lists this case when the run cache holds it). Measured 2026-12-23 (seed 34, 1180 s on one thread beside another
+# run): settled after 0.47 s of sim time, bed 75 mm deep, bulk packing 0.5981 poured, 0.6139 / 0.6213 / 0.6246 after
+# 4 / 8 / 12 taps (apparent 0.5692 -> 0.5945), against the paper's 62.70 %: -0.0024, inside the 0.02 band. Largest
+# overlap of the tapped bed 3.2 % of the radius.
 name: table3_1_case4
 description: >-
   Table 3-1 case 4 (full size): 4 mm spheres in a 100 mm cylinder, about 10k grains, tapped; paper: 62.70 %.
