@@ -461,6 +461,68 @@ def test_quick_table_3_1_shows_the_full_size_cases_the_cache_holds_without_runni
         [f"table3_1_case{case}" for case in (3, 4, 5)] + [f"table3_1_case{case}_scaled" for case in range(1, 6)])
 
 
+def _table_record(phi, bed_height_m=0.03):
+    return {"pour": {"particle_count": 1000, "bulk_packing_fraction": phi, "bed_height_m": bed_height_m,
+                     "message": "settled after 0.5 s of sim time"},
+            "taps": {"bulk_packing_fraction": [phi, phi + 0.01], "tap_index": [0, 12],
+                     "message": "schedule complete after 12 taps"}}
+
+
+def test_a_full_size_table_3_1_case_is_compared_by_the_mean_of_its_beds(tmp_path):
+    # One bed of a case scatters from seed to seed: its seed variants (other beds, same experiment) count too.
+    # Quick mode reads whichever of them the cache holds; full mode runs them all, side by side, in one batch.
+    from vtap_validate.checks import table_3_1
+    from vtap_validate.registry import FULL, QUICK, Context
+    from vtap_validate.run_cache import RunCache
+
+    cache = RunCache(tmp_path / "cache")
+    ctx = Context(mode=QUICK, cache=cache, scenarios_dir=REPO / "scenarios", out_dir=tmp_path)
+    four = table_3_1.seed_variants(ctx, 4)
+    assert [(v.name, v.seed) for v in four] == [("table3_1_case4_seed35", 35), ("table3_1_case4_seed36", 36)]
+    assert all(v.fill == ctx.scenario("table3_1_case4").fill and v.tap == ctx.scenario("table3_1_case4").tap
+               for v in four)
+
+    def store(scenario, record):
+        path = cache.path_for(scenario)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(json.dumps(record))
+
+    for case in range(1, 6):
+        store(ctx.scenario(f"table3_1_case{case}_scaled"), _table_record(0.60))
+    store(ctx.scenario("table3_1_case4"), _table_record(0.62))       # 0.63 after the last tap
+    store(four[0], _table_record(0.64))                              # 0.65
+    store(ctx.scenario("table3_1_case3"), _table_record(0.58))       # 0.59
+    store(table_3_1.seed_variants(ctx, 3)[0], {"error": "BlowUpError: overlap; rolled back"})
+    outcome = table_3_1.run(ctx)
+    by_case = {c.quantity.split(" (full size")[0]: c for c in outcome.comparisons}
+    four_c, three_c = by_case["Table 3-1 case 4"], by_case["Table 3-1 case 3"]
+    assert four_c.quantity.endswith("final packing (mean of the beds)") and four_c.measured == pytest.approx(0.64)
+    assert four_c.note == "mean of seed 34: 0.6300, seed 35: 0.6500"
+    assert three_c.quantity.endswith("final packing") and three_c.measured == pytest.approx(0.59)
+    assert three_c.note == "seed 34 failed: BlowUpError: overlap"
+    title, header, rows = outcome.tables[1]
+    assert header[2] == "vtap (own seed)" and header[-1] == "all beds: mean +/- sd"
+    assert [(row[0], row[2], row[-1]) for row in rows] == [("3", "0.5900", "one bed"),
+                                                           ("4", "0.6300", "0.6400 +/- 0.0141 (2 beds)")]
+    assert ("cases 3 and 4 at full size: vtap case 4 - case 3 = +0.0400; over all beds +0.0500 (2 and 1 beds) "
+            "(paper +0.0179)") in outcome.notes
+
+    class Batch:
+        calls = []
+
+        def run_many(self, scenarios, require=()):
+            self.calls.append([s.name for s in scenarios])
+            return [_table_record(0.60 + 0.001 * (s.seed % 10)) for s in scenarios]
+
+    full = table_3_1.run(Context(mode=FULL, cache=Batch(), scenarios_dir=REPO / "scenarios", out_dir=tmp_path))
+    assert Batch.calls == [[name for case in range(1, 6) for name in
+                            [f"table3_1_case{case}"] + [v.name for v in table_3_1.seed_variants(ctx, case)]]]
+    # case 4: seeds 34, 35, 36 -> 0.614, 0.615, 0.616 after the last tap; compared with the paper by their mean
+    c4 = [c for c in full.comparisons if c.quantity.startswith("Table 3-1 case 4:")][0]
+    assert c4.measured == pytest.approx(0.615) and c4.passed and "(mean of the beds)" in c4.quantity
+    assert len(full.comparisons) == 5 and full.tables[0][1][-1] == "all beds: mean +/- sd"
+
+
 def test_the_long_programs_are_the_same_paired_beds_tapped_ten_times_longer(tmp_path):
     from vtap_validate.checks import tap_runs
     from vtap_validate.registry import FULL, QUICK, Context

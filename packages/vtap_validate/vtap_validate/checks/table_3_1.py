@@ -10,20 +10,28 @@ experiment, so quick mode prints the table with the differences and what explain
 to it (informational); the physics checks (wall effect, RCP, ...) carry the pass/fail in quick mode. Quick mode
 also lists the full-size cases whose runs the cache already holds (from `vtap validate --full`, or one case run on
 its own), compared within 0.02 as in full mode, without running the others.
+
+A full-size case is one bed, and beds differ from seed to seed (a scaled 4 mm case by ~0.01, case 5 more). Full mode
+therefore also runs each case with SEED_OFFSETS more seeds (variants named table3_1_case<N>_seed<seed>) and compares
+the mean of its beds with the paper; quick mode takes whichever of those seed variants the cache holds. The table
+gives the beds' mean, standard deviation and count beside the scenario's own bed.
 """
 from __future__ import annotations
 
 import math
-from typing import Dict, Sequence, Tuple
+from typing import Dict, List, Sequence, Tuple
+
+import numpy as np
 
 from vtap_validate import correlations as corr
 from vtap_validate.checks import plotting
 from vtap_validate.comparison import band, compare
 from vtap_validate.registry import FULL, QUICK, Check, Context, Outcome
-from vtap_validate.run_cache import run_error
+from vtap_validate.run_cache import run_error, variant
 
 PAPER = {1: 0.6402, 2: 0.6434, 3: 0.6091, 4: 0.6270, 5: 0.6525}
 TOLERANCE = 0.02  # full size: the same experiment, up to the unknown material parameters and tap count
+SEED_OFFSETS = (1, 2)  # full size: two more beds per case (seeds after the scenario's own), so a bed's scatter shows
 
 
 def _explain(case: int, s, rec, mode: str) -> str:
@@ -69,64 +77,126 @@ def _row(case: int, label: str, name: str, s, rec, mode: str) -> Sequence[str]:
             "n/a" if math.isnan(value) else f"{value - PAPER[case]:+.4f}", why)
 
 
-def _full_size_in_cache(ctx: Context) -> Dict[int, Tuple[object, dict]]:
-    """Quick mode: the full-size cases whose runs the cache holds (a `--full` suite, or one run on its own), read
-    without running anything, so that a full-size result made once shows on the quick page too."""
+def seed_variants(ctx: Context, case: int) -> List[object]:
+    """The full-size case with each of SEED_OFFSETS added to its seed: other beds of the same experiment."""
+    base = ctx.scenario(f"table3_1_case{case}")
+    return [variant(base, f"{base.name}_seed{base.seed + k}", {"seed": base.seed + k}) for k in SEED_OFFSETS]
+
+
+def _full_size_in_cache(ctx: Context) -> Dict[int, Tuple[object, dict, List[Tuple[int, dict]]]]:
+    """Quick mode: the full-size cases whose runs the cache holds (a `--full` suite, or one run on its own), with
+    whichever of their seed variants it holds, read without running anything, so that a full-size result made once
+    shows on the quick page too."""
     found = {}
     for case in sorted(PAPER):
         s = ctx.scenario(f"table3_1_case{case}")
         rec = ctx.cache.cached(s)
         if rec is not None:
-            found[case] = (s, rec)
+            seeds = [(v.seed, r) for v, r in ((v, ctx.cache.cached(v)) for v in seed_variants(ctx, case))
+                     if r is not None]
+            found[case] = (s, rec, seeds)
     return found
+
+
+def _full_size_runs(ctx: Context) -> Dict[int, Tuple[object, dict, List[Tuple[int, dict]]]]:
+    """Full mode: every full-size case and its seed variants, run side by side."""
+    scenarios = {case: [ctx.scenario(f"table3_1_case{case}")] + seed_variants(ctx, case) for case in sorted(PAPER)}
+    flat = [s for group in scenarios.values() for s in group]
+    records = iter(ctx.cache.run_many(flat))
+    return {case: (group[0], next(records), [(v.seed, next(records)) for v in group[1:]])
+            for case, group in scenarios.items()}
+
+
+def _beds(s, rec, seeds: Sequence[Tuple[int, dict]]) -> Tuple[List[int], List[float]]:
+    """(seeds, final packing) of the beds of one full-size case that ran to the end: its own, then its variants."""
+    out_seeds, values = [], []
+    for seed, r in [(s.seed, rec)] + list(seeds):
+        value = _final_packing(s, r)
+        if not math.isnan(value):
+            out_seeds.append(seed)
+            values.append(value)
+    return out_seeds, values
+
+
+def _over_beds(values: Sequence[float]) -> str:
+    if len(values) < 2:
+        return "one bed"
+    return f"{np.mean(values):.4f} +/- {np.std(values, ddof=1):.4f} ({len(values)} beds)"
+
+
+def _full_comparison(case: int, label: str, s, rec, seeds: Sequence[Tuple[int, dict]]):
+    """The paper's value against the mean of the case's beds (its own alone when no variant ran)."""
+    bed_seeds, values = _beds(s, rec, seeds)
+    measured = float(np.mean(values)) if values else math.nan
+    parts = ["mean of " + ", ".join(f"seed {k}: {v:.4f}" for k, v in zip(bed_seeds, values, strict=True))
+             ] if len(values) > 1 else []
+    parts += [f"seed {k} failed: {run_error(r).split(';')[0]}" for k, r in seeds if run_error(r)]
+    note = "; ".join(parts)
+    return compare(f"Table 3-1 case {case}{label}: final packing" + (" (mean of the beds)" if len(values) > 1 else ""),
+                   measured, band(PAPER[case], TOLERANCE, corr.PAPER_TABLE_3_1), note=note)
+
+
+def _full_rows(full: Dict[int, Tuple[object, dict, List[Tuple[int, dict]]]]) -> List[Sequence[str]]:
+    return [tuple(_row(case, f"{case}", s.name, s, rec, FULL)) + (_over_beds(_beds(s, rec, seeds)[1]),)
+            for case, (s, rec, seeds) in full.items()]
 
 
 def run(ctx: Context) -> Outcome:
     outcome = Outcome()
     header = ("case", "scenario", "vtap", "paper", "difference", "why they differ")
-    names = {case: f"table3_1_case{case}" + ("_scaled" if ctx.mode == QUICK else "") for case in sorted(PAPER)}
-    scenarios = {case: ctx.scenario(name) for case, name in names.items()}
-    records = dict(zip(scenarios, ctx.cache.run_many(list(scenarios.values())), strict=True))  # side by side
-    ours = [_final_packing(scenarios[case], records[case]) for case in names]
-    theirs = [PAPER[case] for case in names]
-    rows = [_row(case, f"{case}" + (" (scaled)" if ctx.mode == QUICK else ""), name, scenarios[case], records[case],
-                 ctx.mode) for case, name in names.items()]
+    full_header = ("case", "scenario", "vtap (own seed)", "paper", "difference", "why they differ",
+                   "all beds: mean +/- sd")
     if ctx.mode == FULL:
-        for case, value in zip(names, ours, strict=True):
-            outcome.comparisons.append(compare(f"Table 3-1 case {case}: final packing", value,
-                                               band(PAPER[case], TOLERANCE, corr.PAPER_TABLE_3_1)))
-    outcome.tables.append(("Table 3-1: final packing fraction, vtap vs the paper", header, rows))
+        full = _full_size_runs(ctx)
+        scenarios = {case: s for case, (s, _, _) in full.items()}
+        records = {case: rec for case, (_, rec, _) in full.items()}
+        for case, (s, rec, seeds) in full.items():
+            outcome.comparisons.append(_full_comparison(case, "", s, rec, seeds))
+        outcome.tables.append(("Table 3-1: final packing fraction, vtap vs the paper", full_header, _full_rows(full)))
+    else:
+        names = {case: f"table3_1_case{case}_scaled" for case in sorted(PAPER)}
+        scenarios = {case: ctx.scenario(name) for case, name in names.items()}
+        records = dict(zip(scenarios, ctx.cache.run_many(list(scenarios.values())), strict=True))  # side by side
+        outcome.tables.append(("Table 3-1: final packing fraction, vtap vs the paper", header,
+                               [_row(case, f"{case} (scaled)", s.name, s, records[case], ctx.mode)
+                                for case, s in scenarios.items()]))
+    ours = [_final_packing(scenarios[case], records[case]) for case in sorted(PAPER)]
+    theirs = [PAPER[case] for case in sorted(PAPER)]
     if not any(math.isnan(v) for v in ours[2:4]):
         outcome.notes.append(f"cases 3 and 4 differ only in the number of grains (bed depth): paper case 4 - case 3 = "
                              f"{PAPER[4] - PAPER[3]:+.4f}, vtap {ours[3] - ours[2]:+.4f}")
-    full = _full_size_in_cache(ctx) if ctx.mode == QUICK else {}
+    cached = _full_size_in_cache(ctx) if ctx.mode == QUICK else {}
     if ctx.mode == QUICK:
         outcome.notes.append("quick mode: scaled cases, informational (no pass/fail); `vtap validate --full` runs the "
                              "full-size cases (hours) and compares within 0.02")
+    full = cached if ctx.mode == QUICK else full
     if full:
-        for case, (s, rec) in full.items():
-            outcome.comparisons.append(compare(f"Table 3-1 case {case} (full size, from the run cache): final packing",
-                                               _final_packing(s, rec),
-                                               band(PAPER[case], TOLERANCE, corr.PAPER_TABLE_3_1)))
+        for case, (s, rec, seeds) in full.items():
+            if ctx.mode == QUICK:
+                outcome.comparisons.append(_full_comparison(case, " (full size, from the run cache)", s, rec, seeds))
             if not run_error(rec):
                 taps = "" if s.pour_only else (f"; poured bulk packing {rec['pour']['bulk_packing_fraction']:.4f}, "
                                                f"{rec['taps']['message']}")
                 outcome.notes.append(f"case {case} at full size: {rec['pour']['message']}{taps}")
         if {3, 4} <= full.keys() and not any(run_error(full[c][1]) for c in (3, 4)):
+            beds3, beds4 = _beds(*full[3])[1], _beds(*full[4])[1]
+            spread = (f"; over all beds {np.mean(beds4) - np.mean(beds3):+.4f} ({len(beds4)} and {len(beds3)} beds)"
+                      if len(beds3) + len(beds4) > 2 else "")
             outcome.notes.append(f"cases 3 and 4 at full size: vtap case 4 - case 3 = "
-                                 f"{_final_packing(*full[4]) - _final_packing(*full[3]):+.4f} (paper "
-                                 f"{PAPER[4] - PAPER[3]:+.4f})")
-        outcome.tables.append(("Table 3-1 at full size: the cases the run cache holds (not run by quick mode)", header,
-                               [_row(case, f"{case}", s.name, s, rec, FULL) for case, (s, rec) in full.items()]))
+                                 f"{beds4[0] - beds3[0]:+.4f}{spread} (paper {PAPER[4] - PAPER[3]:+.4f})")
+        if ctx.mode == QUICK:
+            outcome.tables.append(("Table 3-1 at full size: the cases the run cache holds (not run by quick mode)",
+                                   full_header, _full_rows(full)))
     fig, ax = plotting.figure(6.0, 3.8)
     x = list(range(1, len(ours) + 1))
-    width = 0.27 if full else 0.36
-    ax.bar([i - width / 2 * (2 if full else 1) for i in x], theirs, width=width, color="0.6",
+    three = ctx.mode == QUICK and bool(full)  # paper, scaled, full size from the cache
+    width = 0.27 if three else 0.36
+    ax.bar([i - width / 2 * (2 if three else 1) for i in x], theirs, width=width, color="0.6",
            label="paper (Table 3-1)")
-    ax.bar([i + (0.0 if full else width / 2) for i in x], [0.0 if math.isnan(v) else v for v in ours], width=width,
-           color="tab:blue", label="vtap" + (" (scaled cases)" if ctx.mode == QUICK else ""))
-    if full:
-        values = [_final_packing(*full[case]) for case in full]
+    ax.bar([i + (0.0 if three else width / 2) for i in x], [0.0 if math.isnan(v) else v for v in ours], width=width,
+           color="tab:blue", label="vtap" + (" (scaled cases)" if ctx.mode == QUICK else " (own seed)"))
+    if three:
+        values = [_final_packing(*full[case][:2]) for case in full]
         ax.bar([case + width for case in full], [0.0 if math.isnan(v) else v for v in values], width=width,
                color="tab:green", label="vtap, full size (run cache)")
     ax.set_xticks(x, [f"case {i}" for i in x])
