@@ -14,9 +14,12 @@
 # 0.14 s in (measured 2026-12-23). vtap validate records the largest overlap of the settled bed (1.0-2.4 % in the
 # scaled runs, docs/validation.md).
 #
-# What to expect: hours on a 2-core machine (vtap validate --full runs it; --quick uses table3_1_case1_scaled). The
-# paper reports 64.02 %; our figure is the bulk packing fraction after the last tap (away from the wall, floor and
-# surface), compared in docs/validation.md.
+# What to expect: not run here yet. An estimate from case 4's measured 1180 s (10k grains of 4 mm, one thread): 9x
+# the grains and a 2.5x smaller time step (the smallest radius 0.8 mm against 1.98 mm) make ~7 h on one thread. The
+# blow-up guard may stop it: a 2.4 mm grain landing at 2 m/s on a 1.6 mm one held by the bed overlaps it by ~33 % of
+# its radius at 5e6 Pa (Hertz; case 2, with 6 mm on 2 mm grains, stopped at 35 %). vtap validate --full runs it;
+# --quick uses table3_1_case1_scaled. The paper reports 64.02 %; our figure is the bulk packing fraction after the
+# last tap (away from the wall, floor and surface), compared in docs/validation.md.
 name: table3_1_case1
 description: >-
   Table 3-1 case 1 (full size): 2 +/- 0.4 mm spheres (uniform 1.6-2.4 mm) in a 100 mm cylinder, about 90k grains, tapped; paper: 64.02 %.

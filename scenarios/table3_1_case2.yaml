@@ -15,9 +15,14 @@
 # 0.14 s in (measured 2026-12-23). vtap validate records the largest overlap of the settled bed (1.0-2.4 % in the
 # scaled runs, docs/validation.md).
 #
-# What to expect: hours on a 2-core machine (vtap validate --full runs it; --quick uses table3_1_case2_scaled). The
-# paper reports 64.34 %; our figure is the bulk packing fraction after the last tap (away from the wall, floor and
-# surface), compared in docs/validation.md.
+# What to expect: it does not run to the end here. Measured 2026-12-23 (seed 32, two threads): the pour stopped at
+# 0.25 s of sim time, after 17.5 min (BlowUpError: an overlap of 35.3 % of the smaller grain's radius). At 5e6 Pa
+# the wide PSD is what breaks it: a 6 mm grain landing at 1 m/s on a 2 mm one held by the bed overlaps it by ~40 %
+# of its radius (Hertz, with the large grain's mass), against 9 % for two 4 mm grains. A stiffer modulus shrinks the
+# overlap as E^(-2/5) and the time step with it (5e7 Pa: ~17 %, 2.5x the steps); at the measured rate the run would
+# take ~5 h at 5e6 Pa and ~12 h at 5e7 Pa here, so neither was tried. vtap validate --full runs it; --quick uses
+# table3_1_case2_scaled. The paper reports 64.34 %; our figure is the bulk packing fraction after the last tap (away
+# from the wall, floor and surface), compared in docs/validation.md.
 name: table3_1_case2
 description: >-
   Table 3-1 case 2 (full size): random sizes between 2 and 6 mm in a 100 mm cylinder, about 34k grains, tapped; paper: 64.34 %.
