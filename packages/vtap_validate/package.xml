@@ -10,6 +10,7 @@
   <exec_depend>vtap_bringup</exec_depend>
   <exec_depend>vtap_report</exec_depend>
   <exec_depend>vtap_scenario</exec_depend>
+  <exec_depend>vtap_sim</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-scipy</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>

@@ -11,10 +11,7 @@ written, and is reused when its scenario.yaml is the run's own.
 """
 from __future__ import annotations
 
-import concurrent.futures
 import csv
-import multiprocessing
-import os
 import shutil
 import sys
 import time
@@ -29,6 +26,7 @@ from vtap_hourglass.outputs import RUN_FILES, write_run, write_yaml
 from vtap_hourglass.runner import run_hourglass
 from vtap_hourglass.statistics import wilson_interval
 from vtap_scenario.hourglass import HourglassScenario
+from vtap_sim import side_by_side
 
 RunProgress = Callable[[str, int, int, str, float, float], None]  # (point, run index, runs, phase, done, planned)
 
@@ -74,21 +72,16 @@ def run_series(scenario: HourglassScenario, seeds: int = 1, out_dir: Path = Path
               flush=True)
     if jobs > 1 and len(todo) > 1:
         workers = min(jobs, len(todo))
-        cores = threads if threads > 0 else (os.cpu_count() or 1)
-        per_run = max(1, cores // workers)
+        per_run = side_by_side.threads_per_run(threads, workers)
         if stream:
             print(f"hourglass: {len(todo)} runs, {workers} side by side ({per_run} thread(s) each)", file=stream,
                   flush=True)
-        # spawn: a forked child would inherit the parent's engine threads and locks mid-state
-        with concurrent.futures.ProcessPoolExecutor(max_workers=workers,
-                                                    mp_context=multiprocessing.get_context("spawn")) as pool:
-            futures = {pool.submit(_run_in_worker, s, run_dir, per_run, f"{s.name} seed {s.seed}", len(plan), i,
-                                   status): i for i, s, run_dir in todo}
-            for k, future in enumerate(concurrent.futures.as_completed(futures), start=1):
-                entry = entries[futures[future]] = future.result()
-                if stream:
-                    print(f"hourglass: {k}/{len(todo)} runs done ({entry['scenario']} seed {entry['seed']}, "
-                          f"{entry['wall_time_s']:.0f} s)", file=stream, flush=True)
+        calls = [(s, run_dir, per_run, f"{s.name} seed {s.seed}", len(plan), i, status) for i, s, run_dir in todo]
+        for k, (call, entry) in enumerate(side_by_side.as_completed(_run_in_worker, calls, workers), start=1):
+            entries[todo[call][0]] = entry
+            if stream:
+                print(f"hourglass: {k}/{len(todo)} runs done ({entry['scenario']} seed {entry['seed']}, "
+                      f"{entry['wall_time_s']:.0f} s)", file=stream, flush=True)
     else:
         for index, s, run_dir in todo:
             cb = None

@@ -12,11 +12,8 @@ count or the process that made them.
 """
 from __future__ import annotations
 
-import concurrent.futures
 import hashlib
 import json
-import multiprocessing
-import os
 import pathlib
 import sys
 import time
@@ -24,6 +21,7 @@ from typing import Any, Dict, List, Mapping, Optional, Sequence, TextIO
 
 import vtap_scenario
 from vtap_scenario import Scenario
+from vtap_sim import side_by_side
 
 REPO_SCENARIOS = "scenarios"
 
@@ -125,8 +123,7 @@ class RunCache:
     @property
     def worker_threads(self) -> int:
         """Engine threads of each of the runs side by side: the cores of one run (threads; 0 = all) shared by jobs."""
-        cores = self.threads if self.threads > 0 else (os.cpu_count() or 1)
-        return max(1, cores // self.jobs)
+        return side_by_side.threads_per_run(self.threads, self.jobs)
 
     def run_many(self, scenarios: Sequence[Scenario], require: Sequence[str] = ()) -> List[Dict[str, Any]]:
         """The records of several scenarios (in their order); the ones the cache lacks run `jobs` at a time in
@@ -137,16 +134,13 @@ class RunCache:
             workers = min(self.jobs, len(missing))
             print(f"vtap validate: {len(missing)} runs, {workers} side by side ({self.worker_threads} thread(s) "
                   f"each)", file=self.stream, flush=True)
-            # spawn: a forked child would inherit the parent's engine threads and locks mid-state
-            context = multiprocessing.get_context("spawn")
-            with concurrent.futures.ProcessPoolExecutor(max_workers=workers, mp_context=context) as pool:
-                futures = {pool.submit(_run_in_worker, s, self.worker_threads): s for s in missing}
-                # each stored as it finishes: a suite stopped later keeps the finished ones
-                for k, future in enumerate(concurrent.futures.as_completed(futures), start=1):
-                    s = futures[future]
-                    record = done[self.path_for(s).name] = self._store(s, future.result())
-                    print(f"vtap validate: {k}/{len(missing)} runs of the batch done ({s.name}, "
-                          f"{record.get('wall_time_s', float('nan')):.0f} s)", file=self.stream, flush=True)
+            calls = [(s, self.worker_threads) for s in missing]
+            # each stored as it finishes: a suite stopped later keeps the finished ones
+            for k, (index, result) in enumerate(side_by_side.as_completed(_run_in_worker, calls, workers), start=1):
+                s = missing[index]
+                record = done[self.path_for(s).name] = self._store(s, result)
+                print(f"vtap validate: {k}/{len(missing)} runs of the batch done ({s.name}, "
+                      f"{record.get('wall_time_s', float('nan')):.0f} s)", file=self.stream, flush=True)
         return [done.get(self.path_for(s).name) or self.run(s, require) for s in scenarios]
 
     def _store(self, scenario: Scenario, record: Dict[str, Any]) -> Dict[str, Any]:
