@@ -322,20 +322,29 @@ def test_the_rcp_check_taps_a_wide_bed_and_the_same_program_on_the_usp_cylinder(
     assert wide.fill.count / narrow.fill.count == pytest.approx(widening ** 2)
 
 
-def test_quick_rcp_bounds_the_full_size_4mm_cases_the_cache_holds_and_runs_none(tmp_path):
-    # Quick mode bounds the scaled 4 mm cases it runs, and the full-size ones a run made once left in the cache
-    # (an hour each here): read, never run; a failed full-size run is left out (table_3_1 reports it).
-    from vtap_validate.checks import random_close_packing as rcp
+def _quick_context_with_cache(tmp_path):
+    """A quick-mode context on a fresh run cache, and store(scenario or its name, record): a record put into the
+    cache as a run would have left it."""
     from vtap_validate.registry import QUICK, Context
     from vtap_validate.run_cache import RunCache
 
     cache = RunCache(tmp_path / "cache")
     ctx = Context(mode=QUICK, cache=cache, scenarios_dir=REPO / "scenarios", out_dir=tmp_path)
 
-    def store(name, record):
-        path = cache.path_for(ctx.scenario(name))
+    def store(scenario, record):
+        path = cache.path_for(ctx.scenario(scenario) if isinstance(scenario, str) else scenario)
         path.parent.mkdir(parents=True, exist_ok=True)
         path.write_text(json.dumps(record))
+
+    return ctx, store
+
+
+def test_quick_rcp_bounds_the_full_size_4mm_cases_the_cache_holds_and_runs_none(tmp_path):
+    # Quick mode bounds the scaled 4 mm cases it runs, and the full-size ones a run made once left in the cache
+    # (an hour each here): read, never run; a failed full-size run is left out (table_3_1 reports it).
+    from vtap_validate.checks import random_close_packing as rcp
+
+    ctx, store = _quick_context_with_cache(tmp_path)
 
     def record(phi):
         return {"pour": {"bulk_packing_fraction": phi}, "taps": {"bulk_packing_fraction": [phi, phi + 0.02],
@@ -417,13 +426,7 @@ def test_quick_table_3_1_shows_the_full_size_cases_the_cache_holds_without_runni
     from vtap_validate.registry import QUICK, Context
     from vtap_validate.run_cache import RunCache
 
-    cache = RunCache(tmp_path / "cache")
-    ctx = Context(mode=QUICK, cache=cache, scenarios_dir=REPO / "scenarios", out_dir=tmp_path)
-
-    def store(name, record):
-        path = cache.path_for(ctx.scenario(name))
-        path.parent.mkdir(parents=True, exist_ok=True)
-        path.write_text(json.dumps(record))
+    ctx, store = _quick_context_with_cache(tmp_path)
 
     def record(phi, message="settled after 0.5 s of sim time", bed_height_m=0.03):
         return {"pour": {"particle_count": 1000, "bulk_packing_fraction": phi, "bed_height_m": bed_height_m,
@@ -472,26 +475,19 @@ def test_a_full_size_table_3_1_case_is_compared_by_the_mean_of_its_beds(tmp_path
     # One bed of a case scatters from seed to seed: its seed variants (other beds, same experiment) count too.
     # Quick mode reads whichever of them the cache holds; full mode runs them all, side by side, in one batch.
     from vtap_validate.checks import table_3_1
-    from vtap_validate.registry import FULL, QUICK, Context
-    from vtap_validate.run_cache import RunCache
+    from vtap_validate.registry import FULL, Context
 
-    cache = RunCache(tmp_path / "cache")
-    ctx = Context(mode=QUICK, cache=cache, scenarios_dir=REPO / "scenarios", out_dir=tmp_path)
+    ctx, store = _quick_context_with_cache(tmp_path)
     four = table_3_1.seed_variants(ctx, 4)
     assert [(v.name, v.seed) for v in four] == [("table3_1_case4_seed35", 35), ("table3_1_case4_seed36", 36)]
     assert all(v.fill == ctx.scenario("table3_1_case4").fill and v.tap == ctx.scenario("table3_1_case4").tap
                for v in four)
 
-    def store(scenario, record):
-        path = cache.path_for(scenario)
-        path.parent.mkdir(parents=True, exist_ok=True)
-        path.write_text(json.dumps(record))
-
     for case in range(1, 6):
-        store(ctx.scenario(f"table3_1_case{case}_scaled"), _table_record(0.60))
-    store(ctx.scenario("table3_1_case4"), _table_record(0.62))       # 0.63 after the last tap
-    store(four[0], _table_record(0.64))                              # 0.65
-    store(ctx.scenario("table3_1_case3"), _table_record(0.58))       # 0.59
+        store(f"table3_1_case{case}_scaled", _table_record(0.60))
+    store("table3_1_case4", _table_record(0.62))       # 0.63 after the last tap
+    store(four[0], _table_record(0.64))                # 0.65
+    store("table3_1_case3", _table_record(0.58))       # 0.59
     store(table_3_1.seed_variants(ctx, 3)[0], {"error": "BlowUpError: overlap; rolled back"})
     outcome = table_3_1.run(ctx)
     by_case = {c.quantity.split(" (full size")[0]: c for c in outcome.comparisons}
