@@ -160,16 +160,15 @@ def run(ctx: Context) -> Outcome:
         outcome.tables.append(("Table 3-1: final packing fraction, vtap vs the paper", header,
                                [_row(case, f"{case} (scaled)", s.name, s, records[case], ctx.mode)
                                 for case, s in scenarios.items()]))
+        full = _full_size_in_cache(ctx)  # read, never run
     ours = [_final_packing(scenarios[case], records[case]) for case in sorted(PAPER)]
     theirs = [PAPER[case] for case in sorted(PAPER)]
     if not any(math.isnan(v) for v in ours[2:4]):
         outcome.notes.append(f"cases 3 and 4 differ only in the number of grains (bed depth): paper case 4 - case 3 = "
                              f"{PAPER[4] - PAPER[3]:+.4f}, vtap {ours[3] - ours[2]:+.4f}")
-    cached = _full_size_in_cache(ctx) if ctx.mode == QUICK else {}
     if ctx.mode == QUICK:
         outcome.notes.append("quick mode: scaled cases, informational (no pass/fail); `vtap validate --full` runs the "
                              "full-size cases (hours) and compares within 0.02")
-    full = cached if ctx.mode == QUICK else full
     if full:
         for case, (s, rec, seeds) in full.items():
             if ctx.mode == QUICK:
