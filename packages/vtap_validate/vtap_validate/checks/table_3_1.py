@@ -195,14 +195,17 @@ def run(ctx: Context) -> Outcome:
     ax.bar([i + (0.0 if three else width / 2) for i in x], [0.0 if math.isnan(v) else v for v in ours], width=width,
            color="tab:blue", label="vtap" + (" (scaled cases)" if ctx.mode == QUICK else " (own seed)"))
     if three:
-        values = [_final_packing(*full[case][:2]) for case in full]
-        ax.bar([case + width for case in full], [0.0 if math.isnan(v) else v for v in values], width=width,
-               color="tab:green", label="vtap, full size (run cache)")
+        beds = {case: _beds(*full[case])[1] for case in full}
+        ax.bar([case + width for case in full], [float(np.mean(v)) if v else 0.0 for v in beds.values()],
+               width=width, color="tab:green", label="vtap, full size (run cache; mean of its beds)")
+        for case, values in beds.items():  # every bed, so that one bed and a tight mean of three look different
+            ax.plot([case + width] * len(values), values, "k.", ms=4)
     ax.set_xticks(x, [f"case {i}" for i in x])
     ax.set_ylim(0.45, 0.7)
     ax.set_ylabel("final packing fraction")
     ax.set_title(f"Table 3-1 ({ctx.mode})")
-    ax.legend(fontsize=8, loc="lower right")
+    # below the axes: inside, it hides the bars of the cases it lies over
+    ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.1), ncol=3, frameon=False)
     outcome.plots.append(plotting.save(fig, ctx.out_dir / "table_3_1.png"))
     return outcome
 
