@@ -20,7 +20,10 @@
 # the wide PSD is what breaks it: a 6 mm grain landing at 1 m/s on a 2 mm one held by the bed overlaps it by ~40 %
 # of its radius (Hertz, with the large grain's mass), against 9 % for two 4 mm grains. A stiffer modulus shrinks the
 # overlap as E^(-2/5) and the time step with it (5e7 Pa: ~17 %, 2.5x the steps); at the measured rate the run would
-# take ~5 h at 5e6 Pa and ~12 h at 5e7 Pa here, so neither was tried. vtap validate --full runs it; --quick uses
+# take ~5 h at 5e6 Pa and ~12 h at 5e7 Pa here, so neither was tried. The pour is also the steepest of the five:
+# its insertion column (fill.column.packing_fraction 0.25) is 0.73 m tall against 0.17-0.24 m for cases 1 and 3-5,
+# and grains reached 2.8 m/s 0.24 s in; 0.5, the most random insertion allows, would halve the column (not tried:
+# it changes the pour the figure comes from). vtap validate --full runs it; --quick uses
 # table3_1_case2_scaled. The paper reports 64.34 %; our figure is the bulk packing fraction after the last tap (away
 # from the wall, floor and surface), compared in docs/validation.md.
 name: table3_1_case2
