@@ -163,7 +163,7 @@ def run(ctx: Context) -> Outcome:
         full = _full_size_in_cache(ctx)  # read, never run
     ours = [_final_packing(scenarios[case], records[case]) for case in sorted(PAPER)]
     theirs = [PAPER[case] for case in sorted(PAPER)]
-    if not any(math.isnan(v) for v in ours[2:4]):
+    if ctx.mode == QUICK and not any(math.isnan(v) for v in ours[2:4]):  # full size: said below, over the beds
         outcome.notes.append(f"cases 3 and 4 differ only in the number of grains (bed depth): paper case 4 - case 3 = "
                              f"{PAPER[4] - PAPER[3]:+.4f}, vtap {ours[3] - ours[2]:+.4f}")
     if ctx.mode == QUICK:
