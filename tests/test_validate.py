@@ -517,6 +517,8 @@ def test_a_full_size_table_3_1_case_is_compared_by_the_mean_of_its_beds(tmp_path
     c4 = [c for c in full.comparisons if c.quantity.startswith("Table 3-1 case 4:")][0]
     assert c4.measured == pytest.approx(0.615) and c4.passed and "(mean of the beds)" in c4.quantity
     assert len(full.comparisons) == 5 and full.tables[0][1][-1] == "all beds: mean +/- sd"
+    three_four, = [n for n in full.notes if n.startswith("cases 3 and 4")]  # said once, over the beds
+    assert three_four.startswith("cases 3 and 4 at full size: vtap case 4 - case 3 = +0.0010; over all beds +0.0010")
 
 
 def test_the_long_programs_are_the_same_paired_beds_tapped_ten_times_longer(tmp_path):
