@@ -233,6 +233,35 @@ def test_a_cached_run_lacking_a_required_figure_is_run_again(tmp_path):
     assert "end_structure" in json.loads(path.read_text(encoding="utf-8"))
 
 
+def test_a_run_records_the_python_code_that_made_it_and_a_reuse_says_when_it_was_other_code(tmp_path, monkeypatch):
+    # The key covers the scenario and the engine; the Python code (sampling, settle rule, tap program) is recorded
+    # beside it, so that a record made by other code is reused but said to be, on the stream and on the page.
+    import io
+
+    from vtap_validate import markdown
+    from vtap_validate import run_cache as rc
+
+    scenario = rc.variant(vtap_scenario.load_file(REPO / "scenarios" / "tiny.yaml"), "tiny_pour",
+                          {"tap.schedule": [], "tap.extension_taps": 0})
+    stream = io.StringIO()
+    first = rc.RunCache(tmp_path, threads=1, stream=stream).run(scenario)
+    current = rc.run_code_version()
+    assert first["run_code"] == current and len(current) == 12
+    rc.RunCache(tmp_path, threads=1, stream=stream).run(scenario)
+    assert stream.getvalue().splitlines()[-1].endswith(".json")  # the same code: nothing said
+    path = rc.RunCache(tmp_path).path_for(scenario)
+    path.write_text(json.dumps(dict(first, run_code="0123456789ab")), encoding="utf-8")
+    reused = rc.RunCache(tmp_path, threads=1, stream=stream).run(scenario)
+    assert reused["run_code"] == "0123456789ab"  # reused, not run again
+    assert stream.getvalue().splitlines()[-1].endswith("(made by other Python code: run code 0123456789ab)")
+    page = markdown.render([], "quick", "vtap validate", tmp_path / "validation.md", [reused, first])
+    assert f"this page's code is {current}, and 1 of 2 runs were made by other code" in page
+    assert page.rstrip().endswith(f"| {current} |")
+    # the digest is of the files RUN_CODE names: other files, another digest
+    monkeypatch.setattr(rc, "RUN_CODE", {"vtap_validate": ("radial.py",)})
+    assert rc.run_code_version.__wrapped__() != current
+
+
 def test_runs_side_by_side_give_the_records_one_at_a_time_gives(tmp_path):
     # run_many with jobs = 2 runs the missing scenarios in two worker processes: the records (every figure but the
     # wall time) must be those of the same runs one after the other, each stored under its own key, and a second

@@ -7,6 +7,7 @@ import pathlib
 from typing import List, Sequence, Tuple
 
 from vtap_validate.registry import Check, Outcome
+from vtap_validate.run_cache import run_code_version
 
 
 def _table(header: Sequence[str], rows) -> List[str]:
@@ -70,17 +71,25 @@ def render(results: List[Tuple[Check, Outcome]], mode: str, command: str, md_pat
             lines += [f"![{check.name}]({rel(p)})", ""]
         for n in outcome.notes:
             lines += [f"- {n}"]
+    current = run_code_version()
+    made_by = [r.get("run_code", "not recorded") for r in runs]
     lines += ["", "## Runs", "",
               "Each run is cached by the sha256 of its scenario's normal form and the engine version. Overlap: the "
-              "largest grain overlap over the smaller radius in the settled bed (after the pour / at the end).", ""]
+              "largest grain overlap over the smaller radius in the settled bed (after the pour / at the end). Run "
+              "code: a digest of the Python code that makes a run's figures (vtap_validate.run_cache.RUN_CODE), "
+              f"recorded with the run but not part of its key; this page's code is {current}, and "
+              f"{sum(m != current for m in made_by)} of {len(runs)} runs were made by other code or before the "
+              "digest was recorded (`vtap validate --no-reuse` runs them again).", ""]
     rows = []
-    for r in runs:
+    for r, code in zip(runs, made_by, strict=True):
         if r.get("error"):
             rows.append((r["scenario"], "", "FAILED: " + r["error"].split(";")[0], "", f"{r['wall_time_s']:.0f}", "",
-                         r["engine_version"]))
+                         r["engine_version"], code))
             continue
         rows.append((r["scenario"], r["pour"]["particle_count"], "settled" if r["pour"]["success"] else "NOT settled",
                      r["taps"]["tap_index"][-1] if r["taps"]["tap_index"] else 0, f"{r['wall_time_s']:.0f}",
-                     f"{r['max_overlap_ratio_poured']:.4f} / {r['max_overlap_ratio_end']:.4f}", r["engine_version"]))
-    lines += _table(("scenario", "grains", "pour", "taps", "wall time [s]", "overlap poured / end", "engine"), rows)
+                     f"{r['max_overlap_ratio_poured']:.4f} / {r['max_overlap_ratio_end']:.4f}", r["engine_version"],
+                     code))
+    lines += _table(("scenario", "grains", "pour", "taps", "wall time [s]", "overlap poured / end", "engine",
+                     "run code"), rows)
     return "\n".join(lines) + "\n"

@@ -12,6 +12,7 @@ count or the process that made them.
 """
 from __future__ import annotations
 
+import functools
 import hashlib
 import json
 import pathlib
@@ -32,6 +33,29 @@ def engine_version() -> str:
     import vtap_engine
 
     return vtap_engine.build_id()
+
+
+# The Python code that makes a run's figures (insertion, sampling, settle rule, tap program, measurements), by
+# package: None = every module; ROS nodes and command-line code left out, they do not change a figure.
+RUN_CODE = {"vtap_engine": None, "vtap_scenario": None, "vtap_tapper": None,
+            "vtap_sim": ("experiment.py", "world_builder.py", "plate_commands.py"),
+            "vtap_bringup": ("headless_run.py",), "vtap_validate": ("run_cache.py", "radial.py", "structure.py")}
+
+
+@functools.lru_cache(maxsize=None)  # the sources do not change while a process runs
+def run_code_version() -> str:
+    """Digest of the Python sources of RUN_CODE as installed. Recorded with each run, not part of its key: a record
+    made by other Python code is still reused (the key covers the scenario and the engine), and is marked as such."""
+    import importlib
+
+    digest = hashlib.sha256()
+    for package, modules in RUN_CODE.items():
+        root = pathlib.Path(importlib.import_module(package).__file__).parent
+        files = sorted(root.glob("*.py")) if modules is None else [root / m for m in modules]
+        for f in files:
+            digest.update(f"{package}/{f.name}\n".encode())
+            digest.update(f.read_bytes())
+    return digest.hexdigest()[:12]
 
 
 def run_key(scenario: Scenario) -> str:
@@ -116,7 +140,10 @@ class RunCache:
         """The record of the scenario's run, from the cache when it holds one with every key of `require`."""
         record = self.cached(scenario, require)
         if record is not None:
-            print(f"vtap validate: {scenario.name}: reusing {self.path_for(scenario)}", file=self.stream, flush=True)
+            made_by = record.get("run_code", "not recorded")
+            other = "" if made_by == run_code_version() else f" (made by other Python code: run code {made_by})"
+            print(f"vtap validate: {scenario.name}: reusing {self.path_for(scenario)}{other}", file=self.stream,
+                  flush=True)
             return record
         return self._store(scenario, _run_guarded(scenario, self.threads, self.stream))
 
@@ -231,7 +258,8 @@ def _run_guarded(scenario: Scenario, threads: int, stream: TextIO) -> Dict[str, 
         return _run(scenario, threads, stream)
     except (vtap_engine.BlowUpError, RuntimeError) as exc:  # the engine refused to go on: a finding, kept
         record = {"scenario": scenario.name, "error": f"{type(exc).__name__}: {exc}",
-                  "engine_version": engine_version(), "wall_time_s": time.monotonic() - started,
+                  "engine_version": engine_version(), "run_code": run_code_version(),
+                  "wall_time_s": time.monotonic() - started,
                   "scenario_yaml": scenario.to_yaml()}
         print(f"vtap validate: {scenario.name}: FAILED: {record['error']}", file=stream, flush=True)
         return record
@@ -263,6 +291,7 @@ def _run(scenario: Scenario, threads: int, stream: TextIO) -> Dict[str, Any]:
     result = summarise(scenario, poured, taps)
     record = result.to_dict()
     record["engine_version"] = engine_version()
+    record["run_code"] = run_code_version()
     record["wall_time_s"] = time.monotonic() - started
     record["pour"]["core_packing_fraction"] = core_poured
     record["max_overlap_ratio_poured"] = overlap_poured
