@@ -238,14 +238,14 @@ def test_a_run_records_the_python_code_that_made_it_and_a_reuse_says_when_it_was
     # beside it, so that a record made by other code is reused but said to be, on the stream and on the page.
     import io
 
-    from vtap_validate import markdown
+    from vtap_validate import markdown, provenance
     from vtap_validate import run_cache as rc
 
     scenario = rc.variant(vtap_scenario.load_file(REPO / "scenarios" / "tiny.yaml"), "tiny_pour",
                           {"tap.schedule": [], "tap.extension_taps": 0})
     stream = io.StringIO()
     first = rc.RunCache(tmp_path, threads=1, stream=stream).run(scenario)
-    current = rc.run_code_version()
+    current = provenance.run_code_version()
     assert first["run_code"] == current and len(current) == 12
     rc.RunCache(tmp_path, threads=1, stream=stream).run(scenario)
     assert stream.getvalue().splitlines()[-1].endswith(".json")  # the same code: nothing said
@@ -258,8 +258,8 @@ def test_a_run_records_the_python_code_that_made_it_and_a_reuse_says_when_it_was
     assert f"this page's code is {current}, and 1 of 2 runs were made by other code" in page
     assert page.rstrip().endswith(f"| {current} |")
     # the digest is of the files RUN_CODE names: other files, another digest
-    monkeypatch.setattr(rc, "RUN_CODE", {"vtap_validate": ("radial.py",)})
-    assert rc.run_code_version.__wrapped__() != current
+    monkeypatch.setattr(provenance, "RUN_CODE", {"vtap_validate": ("radial.py",)})
+    assert provenance.run_code_version.__wrapped__() != current
 
 
 def test_runs_side_by_side_give_the_records_one_at_a_time_gives(tmp_path):
@@ -641,7 +641,7 @@ def test_the_compaction_check_compares_the_late_readings_of_the_long_programs(tm
 def test_a_long_pour_prints_a_status_line_at_most_every_so_often():
     import io
 
-    from vtap_validate.run_cache import PourStatus
+    from vtap_validate.run_record import PourStatus
 
     scenario = vtap_scenario.load_file(REPO / "scenarios" / "tiny.yaml")
     out = io.StringIO()
@@ -674,7 +674,8 @@ def test_rekey_moves_the_records_a_defaulted_new_field_left_under_old_keys(tmp_p
     import hashlib
     import json
 
-    from vtap_validate.run_cache import RunCache, engine_version, rekey
+    from vtap_validate.provenance import engine_version
+    from vtap_validate.run_cache import RunCache, rekey
 
     s = vtap_scenario.load_file(REPO / "scenarios" / "tiny.yaml")
     old_text = _without_new_fields(s.to_yaml())

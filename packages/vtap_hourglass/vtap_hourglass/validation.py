@@ -19,7 +19,7 @@ from typing import Dict, List, Sequence
 from vtap_hourglass import checks
 from vtap_validate.comparison import Expectation, at_least, compare
 from vtap_validate.registry import FULL, QUICK, Check, Context, Outcome
-from vtap_validate.run_cache import engine_version
+from vtap_validate.provenance import engine_version
 
 # Clogging seeds: with D0/d = 4 not jamming within the ~320 grains a run lets through (Zuriguel et al. 2005: the
 # mean avalanche grows steeply towards D0/d ~ 4.9), the pooled Wilson intervals can only part from 6 seeds per

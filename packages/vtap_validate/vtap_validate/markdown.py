@@ -7,7 +7,7 @@ import pathlib
 from typing import List, Sequence, Tuple
 
 from vtap_validate.registry import Check, Outcome
-from vtap_validate.run_cache import run_code_version
+from vtap_validate.provenance import run_code_version
 
 
 def _table(header: Sequence[str], rows) -> List[str]:
@@ -76,7 +76,7 @@ def render(results: List[Tuple[Check, Outcome]], mode: str, command: str, md_pat
     lines += ["", "## Runs", "",
               "Each run is cached by the sha256 of its scenario's normal form and the engine version. Overlap: the "
               "largest grain overlap over the smaller radius in the settled bed (after the pour / at the end). Run "
-              "code: a digest of the Python code that makes a run's figures (vtap_validate.run_cache.RUN_CODE), "
+              "code: a digest of the Python code that makes a run's figures (vtap_validate.provenance.RUN_CODE), "
               f"recorded with the run but not part of its key; this page's code is {current}, and "
               f"{sum(m != current for m in made_by)} of {len(runs)} runs were made by other code or before the "
               "digest was recorded (`vtap validate --no-reuse` runs them again).", ""]

@@ -1,0 +1,131 @@
+"""One headless run of a scenario as the checks' record: vtap_bringup.headless_run's pour and tap program with the
+figures the checks read beside its summary (the core packing, the largest overlaps, the interior's bond order and
+the radial profile at the end) and what made it (vtap_validate.provenance). A run the engine stops gives a record
+with "error". Status lines go to a stream: a pour's progress at most once a minute, the taps as a progress bar.
+"""
+from __future__ import annotations
+
+import sys
+import time
+from typing import Any, Dict, TextIO
+
+from vtap_scenario import Scenario
+from vtap_validate.provenance import engine_version, run_code_version
+
+
+CORE_WALL_GAP_D = 2.0  # the core: this many mean diameters away from the wall (the scenarios' default exclusion)
+
+
+def core_packing_fraction(exp) -> float:
+    """Exact packing of the bed's core now: CORE_WALL_GAP_D mean diameters off the wall, the scenario's floor and
+    surface gaps (whatever the scenario's own wall exclusion), so a whole-section measurement can be set beside it."""
+    from vtap_engine import measure
+
+    w, m = exp.world, exp.scenario.measurement
+    if not w.n_particles:
+        return float("nan")
+    base = exp.container_z_m
+    level = measure.free_surface_level_m(w.positions, w.radii, exp.radius_m, base_z_m=base)
+    try:
+        return measure.bulk_packing_fraction(w.positions, w.radii, exp.radius_m,
+                                             wall_gap_m=CORE_WALL_GAP_D * exp.scenario.psd.mean_diameter_m,
+                                             bottom_gap_m=m.bottom_exclusion_m, top_gap_m=m.surface_exclusion_m,
+                                             free_surface_z_m=level, base_z_m=base)
+    except ValueError:  # a bed shallower than its floor + surface gaps
+        return float("nan")
+
+
+class PourStatus:
+    """A status line at most every every_s seconds of wall time while a bed settles (a tri-modal pour runs for
+    most of an hour): the sim time against the settle limit, the kinetic energy and the grain speed (the fastest's, or
+    settle.speed_quantile's) against their thresholds."""
+
+    def __init__(self, scenario: Scenario, stream: TextIO, every_s: float = 60.0) -> None:
+        self.scenario, self.stream, self.every_s = scenario, stream, every_s
+        self._last = time.monotonic()
+
+    def __call__(self, elapsed_s: float, kinetic_energy_per_grain_j: float, speed_mps: float) -> None:
+        from vtap_sim.world_builder import settle_speed_name
+
+        now = time.monotonic()
+        if now - self._last < self.every_s:
+            return
+        self._last = now
+        settle = self.scenario.fill.settle
+        print(f"vtap validate: {self.scenario.name}: pouring: {elapsed_s:.3f} of at most {settle.max_time_s:g} s "
+              f"simulated, kinetic energy per grain {kinetic_energy_per_grain_j:.3g} J (settled below "
+              f"{settle.kinetic_energy_per_grain_j:.3g} J), {settle_speed_name(settle.speed_quantile)} "
+              f"{speed_mps:.3g} m/s (settled below {settle.max_speed_mps:.3g} m/s)", file=self.stream, flush=True)
+
+
+class _LineStream:
+    """A worker's status stream: sys.stderr without a terminal (plain status lines; two tqdm bars from two
+    processes would overwrite each other)."""
+
+    def write(self, text: str) -> int:
+        return sys.stderr.write(text)
+
+    def flush(self) -> None:
+        sys.stderr.flush()
+
+    def isatty(self) -> bool:
+        return False
+
+
+def run_in_worker(scenario: Scenario, threads: int) -> Dict[str, Any]:
+    return run_guarded(scenario, threads, _LineStream())
+
+
+def run_guarded(scenario: Scenario, threads: int, stream: TextIO) -> Dict[str, Any]:
+    """The run's record; a run the engine stops gives a record with "error"."""
+    import vtap_engine
+
+    started = time.monotonic()
+    try:
+        return _run(scenario, threads, stream)
+    except (vtap_engine.BlowUpError, RuntimeError) as exc:  # the engine refused to go on: a finding, kept
+        record = {"scenario": scenario.name, "error": f"{type(exc).__name__}: {exc}",
+                  "engine_version": engine_version(), "run_code": run_code_version(),
+                  "wall_time_s": time.monotonic() - started,
+                  "scenario_yaml": scenario.to_yaml()}
+        print(f"vtap validate: {scenario.name}: FAILED: {record['error']}", file=stream, flush=True)
+        return record
+
+
+def _run(scenario: Scenario, threads: int, stream: TextIO) -> Dict[str, Any]:
+    from vtap_bringup.headless_run import pour, run_taps, summarise
+    from vtap_bringup.progress import TapProgress
+    from vtap_sim.experiment import Experiment
+
+    from vtap_validate.radial import radial_packing
+    from vtap_validate.structure import interior_order
+
+    started = time.monotonic()
+    exp = Experiment(scenario, threads=threads)
+    print(f"vtap validate: {scenario.name}: pouring ...", file=stream, flush=True)
+    poured = pour(exp, progress=PourStatus(scenario, stream))
+    overlap_poured = float(exp.diagnostics().get("max_overlap_ratio", float("nan")))
+    core_poured = core_packing_fraction(exp)
+    print(f"vtap validate: {scenario.name}: {poured.message}; {poured.state.particle_count} grains, "
+          f"apparent packing {poured.state.apparent_packing_fraction:.4f} "
+          f"({time.monotonic() - started:.0f} s)", file=stream, flush=True)
+    taps = None
+    if not scenario.pour_only:
+        # the scenario's name on every line: runs side by side (run_many) share one stream
+        with TapProgress(int(scenario.tap.schedule[-1]), stream=stream,
+                         prefix=f"vtap validate: {scenario.name}") as progress:
+            taps = run_taps(exp, progress=progress.update)
+    result = summarise(scenario, poured, taps)
+    record = result.to_dict()
+    record["engine_version"] = engine_version()
+    record["run_code"] = run_code_version()
+    record["wall_time_s"] = time.monotonic() - started
+    record["pour"]["core_packing_fraction"] = core_poured
+    record["max_overlap_ratio_poured"] = overlap_poured
+    record["max_overlap_ratio_end"] = float(exp.diagnostics().get("max_overlap_ratio", float("nan")))
+    record["end_structure"] = interior_order(exp)
+    record["end_radial_packing"] = radial_packing(exp)
+    record["scenario_yaml"] = scenario.to_yaml()
+    print(f"vtap validate: {scenario.name}: done in {record['wall_time_s']:.0f} s ({result.program_message})",
+          file=stream, flush=True)
+    return record
