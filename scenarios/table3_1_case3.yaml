@@ -19,8 +19,9 @@
 # lists this case when the run cache holds it). Measured 2026-12-23 (seed 33, 2007 s on one thread beside another
 # run): settled after 0.56 s of sim time, bed 104 mm deep, bulk packing 0.6011 poured, 0.6159 / 0.6214 / 0.6245 after
 # 4 / 8 / 12 taps (apparent 0.5749 -> 0.5987), against the paper's 60.91 %: +0.0154, inside the 0.02 band. Largest
-# overlap of the tapped bed 5.0 % of the radius (the soft modulus under a 104 mm column). The paper's case 3 is
-# 1.8 points looser than its shallower case 4; ours are equal (case 4: 0.6246): not explained.
+# overlap of the tapped bed 5.0 % of the radius (the soft modulus under a 104 mm column). Seeds 34 and 35 (the
+# table_3_1 check's seed variants): 0.6234 and 0.6248; mean of the three beds 0.6242 +/- 0.0007 (sd), +0.0151. The
+# paper's case 3 is 1.8 points looser than its shallower case 4; ours are equal (case 4: 0.6249): not explained.
 name: table3_1_case3
 description: >-
   Table 3-1 case 3 (full size): 4 mm spheres in a 100 mm cylinder, about 14k grains, tapped; paper: 60.91 %.

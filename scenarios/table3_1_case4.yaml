@@ -19,7 +19,8 @@
 # lists this case when the run cache holds it). Measured 2026-12-23 (seed 34, 1180 s on one thread beside another
 # run): settled after 0.47 s of sim time, bed 75 mm deep, bulk packing 0.5981 poured, 0.6139 / 0.6213 / 0.6246 after
 # 4 / 8 / 12 taps (apparent 0.5692 -> 0.5945), against the paper's 62.70 %: -0.0024, inside the 0.02 band. Largest
-# overlap of the tapped bed 3.2 % of the radius.
+# overlap of the tapped bed 3.2 % of the radius. Seeds 35 and 36 (the table_3_1 check's seed variants): 0.6250 and
+# 0.6250; mean of the three beds 0.6249 +/- 0.0002 (sd), -0.0021.
 name: table3_1_case4
 description: >-
   Table 3-1 case 4 (full size): 4 mm spheres in a 100 mm cylinder, about 10k grains, tapped; paper: 62.70 %.
