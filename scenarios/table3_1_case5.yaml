@@ -27,7 +27,8 @@
 # What to expect: about 90 minutes on one thread (2026-12-23: 5223 s beside other runs; settled after 1.05 s of sim
 # time, bulk packing 0.6497 against the paper's 0.6525, apparent 0.5943, bed 70.8 mm deep, largest overlap 2.4 % of
 # the smaller radius; docs/validation.md). With the mixture draw and the fastest-grain test it had been killed at
-# 0.76 s of sim time after 85 min, not settled.
+# 0.76 s of sim time after 85 min, not settled. Seed 36 (the table_3_1 check's seed variant; 5047 s beside other
+# runs): settled after 1.075 s, bulk 0.6505, apparent 0.5930; mean of the two beds 0.6501, -0.0024 against the paper.
 # The paper reports 65.25 % for the poured bed. `vtap validate --quick` lists this case's run when the run cache
 # holds it (`vtap validate --full` runs it).
 name: table3_1_case5
