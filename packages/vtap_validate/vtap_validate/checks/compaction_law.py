@@ -131,8 +131,7 @@ def _late_program(ctx: Context, outcome: Outcome) -> None:
     low, high = ensembles["usp616_method2"], ensembles["usp616_method1"]
     (n3, each3), (n14, each14) = low.curves(), high.curves()
     last = int(min(n3.max(), n14.max()))
-    late3, late14 = late_packing(n3[n3 <= last], each3[:, n3 <= last]), late_packing(n14[n14 <= last],
-                                                                                      each14[:, n14 <= last])
+    late3, late14 = _late_of_both(low, high, last)
     counts = ", ".join(str(int(c)) for c in n3[(n3 >= last / 2.0) & (n3 <= last)])
     quantity = f"packing late in a {last}-tap program (rested readings at {counts} taps), 14 mm minus 3 mm drop"
     if paired(low, high):
@@ -173,12 +172,19 @@ def _late_program(ctx: Context, outcome: Outcome) -> None:
     outcome.plots.append(plotting.save(fig, ctx.out_dir / "compaction_law_long.png"))
 
 
+def _late_of_both(low: Ensemble, high: Ensemble, last: int, key: str = "packing_fraction"):
+    """(3 mm, 14 mm) late packing of each bed (late_packing) over the readings up to the count both reached."""
+    late = []
+    for ens in (low, high):
+        n, each = ens.curves(key)
+        late.append(late_packing(n[n <= last], each[:, n <= last]))
+    return late[0], late[1]
+
+
 def _late_interior(low: Ensemble, high: Ensemble, last: int) -> str:
     """The same late comparison on the bulk packing fraction: whether the interior tells the drops apart, or only the
     layers the reading includes and the bulk region leaves out (wall zone, floor, surface; the same grains in both)."""
-    (n3, bulk3), (n14, bulk14) = low.curves("bulk_packing_fraction"), high.curves("bulk_packing_fraction")
-    late3 = late_packing(n3[n3 <= last], bulk3[:, n3 <= last])
-    late14 = late_packing(n14[n14 <= last], bulk14[:, n14 <= last])
+    late3, late14 = _late_of_both(low, high, last, "bulk_packing_fraction")
     diff, se = paired_difference(late3, late14)
     spread = f"{diff:+.4f} +/- {se:.4f} ({diff / se:+.2f} sigma)" if math.isfinite(se) and se > 0 else f"{diff:+.4f}"
     beds = ", ".join(f"{d:+.4f}" for d in late14 - late3)

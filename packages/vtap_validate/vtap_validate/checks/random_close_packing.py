@@ -13,11 +13,11 @@ sample that scatters by about +/- 0.01 from bed to bed and tap to tap (single re
 lies within the few diameters next to the wall that the wall orders into shells (Mueller 1992). For them (the mean
 curve of tap_runs.curve_ensembles: 8 beds per method, 40 taps) and for the paper's 4 mm cases 3 and 4 (4 taps;
 quick mode adds their full-size runs, 12 taps, when the run cache holds them) only the bound and the compaction are
-checked; the table gives the largest reading of any single bed beside the
-mean's. The same 150-tap program on the USP cylinder is shown beside the wide bed (not checked), and the radial
-packing profiles of both after the last tap are plotted (vtap_validate.radial). The 40-tap curves' fitted
-asymptotes are listed, not checked: that program stops short of its plateau. So are the same beds' 400-tap programs
-(tap_runs.long_ensembles, 6 beds per method, compaction_law's runs): shown, not checked, for the same reasons.
+checked; the table gives the largest reading of any single bed beside the mean's. The same 150-tap program on the
+USP cylinder is shown beside the wide bed (not checked), and the radial packing profiles of both after the last tap
+are plotted (vtap_validate.radial). The 40-tap curves' fitted asymptotes are listed, not checked: that program
+stops short of its plateau. So are the same beds' 400-tap programs (tap_runs.long_ensembles, 6 beds per method,
+compaction_law's runs): shown, not checked, for the same reasons.
 
 One extra curve, shown but not checked: the scaled 3 mm drop with glass beads' friction (the wall-effect scenario's
 0.092, grains and wall) instead of 0.5, on the USP cylinder. Whether a bed above 0.65 crystallised is read from the
@@ -176,7 +176,7 @@ def run(ctx: Context) -> Outcome:
 
 def mono_table_runs(ctx: Context):
     """[(label, record)] of the paper's 4 mm cases: the mode's own runs, and in quick mode also the full-size runs the
-    cache holds (read, never run: an hour each here; a failed one is left out, table_3_1 reports it)."""
+    cache holds (read, never run: 20-35 min each here; a failed one is left out, table_3_1 reports it)."""
     runs = [(label, run_named(ctx, base)) for base, label in MONO_TABLE_CASES]
     if ctx.mode == QUICK:
         for base, label in MONO_TABLE_CASES:
