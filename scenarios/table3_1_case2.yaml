@@ -15,17 +15,18 @@
 # 0.14 s in (measured 2026-12-23). vtap validate records the largest overlap of the settled bed (1.0-2.4 % in the
 # scaled runs, docs/validation.md).
 #
-# What to expect: it does not run to the end here. Measured 2026-12-23 (seed 32, two threads): the pour stopped at
-# 0.25 s of sim time, after 17.5 min (BlowUpError: an overlap of 35.3 % of the smaller grain's radius). At 5e6 Pa
-# the wide PSD is what breaks it: a 6 mm grain landing at 1 m/s on a 2 mm one held by the bed overlaps it by ~40 %
-# of its radius (Hertz, with the large grain's mass), against 9 % for two 4 mm grains. A stiffer modulus shrinks the
-# overlap as E^(-2/5) and the time step with it (5e7 Pa: ~17 %, 2.5x the steps); at the measured rate the run would
-# take ~5 h at 5e6 Pa and ~12 h at 5e7 Pa here, so neither was tried. The pour is also the steepest of the five:
-# its insertion column (fill.column.packing_fraction 0.25) is 0.73 m tall against 0.17-0.24 m for cases 1 and 3-5,
-# and grains reached 2.8 m/s 0.24 s in; 0.5, the most random insertion allows, would halve the column (not tried:
-# it changes the pour the figure comes from). vtap validate --full runs it; --quick uses
-# table3_1_case2_scaled. The paper reports 64.34 %; our figure is the bulk packing fraction after the last tap (away
-# from the wall, floor and surface), compared in docs/validation.md.
+# The pour, in batches (fill.stages): poured from one column (fill.column.packing_fraction 0.25: 0.73 m tall, against
+# 0.17-0.24 m for cases 1 and 3-5) the run did not get far. Measured 2026-12-23 (seed 32, two threads): the pour
+# stopped at 0.25 s of sim time, after 17.5 min (BlowUpError: an overlap of 35.3 % of the smaller grain's radius;
+# grains reached 2.8 m/s). At 5e6 Pa the wide PSD is what breaks it: a 6 mm grain landing at 1 m/s on a 2 mm one held
+# by the bed overlaps it by ~40 % of its radius (Hertz, with the large grain's mass), against 9 % for two 4 mm grains;
+# a stiffer modulus shrinks the overlap as E^(-2/5) and the time step with it (5e7 Pa: ~17 %, 2.5x the steps, ~12 h
+# here). The fill is therefore poured in 10 batches of 3400 grains, each placed in a column of its own (0.08 m tall)
+# 5 mm above the bed once the one before has landed (at most 0.25 s after it), so that no grain falls more than
+# ~0.09 m onto the bed (~1.3 m/s) instead of up to 0.5 m. The paper does not describe its pour.
+# What to expect: hours here (34k grains; the pour in batches takes ~2.5 s of sim time, the taps 4.5 s).
+# vtap validate --full runs it; --quick uses table3_1_case2_scaled. The paper reports 64.34 %; our figure is the bulk
+# packing fraction after the last tap (away from the wall, floor and surface), compared in docs/validation.md.
 name: table3_1_case2
 description: >-
   Table 3-1 case 2 (full size): random sizes between 2 and 6 mm in a 100 mm cylinder, about 34k grains, tapped; paper: 64.34 %.
@@ -48,6 +49,9 @@ psd:
 fill:
   material: glass_soft
   count: 34000
+  stages:              # poured in batches, each dropped onto the bed from a short height (see the header)
+    count: 10
+    max_interval_s: 0.25
   settle:
     kinetic_energy_per_grain_j: 1.0e-9
     min_time_s: 0.1

@@ -651,6 +651,10 @@ def test_a_long_pour_prints_a_status_line_at_most_every_so_often():
                               f"kinetic energy per grain 3.5e-09 J (settled below "
                               f"{settle.kinetic_energy_per_grain_j:.3g} J), max speed 0.042 m/s (settled below "
                               f"{settle.max_speed_mps:.3g} m/s)\n")
+    staged = io.StringIO()
+    PourStatus(scenario, staged, every_s=0.0, batches=lambda: (3, 10))(0.125, 3.5e-9, 0.042)
+    assert staged.getvalue().startswith(f"vtap validate: tiny: pouring: 0.125 s simulated, batch 3 of 10 placed "
+                                        f"(then at most {settle.max_time_s:g} s after the last), kinetic energy")
     quiet = io.StringIO()
     status = PourStatus(scenario, quiet, every_s=3600.0)
     for t in (0.1, 0.2, 0.3):

@@ -12,6 +12,8 @@
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-scipy</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
+  <!-- vtap_hourglass.validation (the hourglass checks of `vtap validate`) imports vtap_validate, which loads it only
+       when both are installed: an optional plugin, so vtap_validate is not a dependency of the hourglass workflow -->
 
   <test_depend>python3-pytest</test_depend>
 

@@ -12,11 +12,11 @@ from vtap_scenario.errors import FieldError, ScenarioError
 from vtap_scenario.hourglass import HourglassScenario, is_hourglass_mapping, load_hourglass
 from vtap_scenario.psd_schema import Psd
 from vtap_scenario.scenario import Scenario, from_mapping, load, load_file, load_psd, load_text, parse_fill
-from vtap_scenario.sections import (Container, Fill, FillColumn, Material, Measurement, Outputs, Settle, Tap,
-                                    TimeStep)
+from vtap_scenario.sections import (Container, Fill, FillColumn, FillStages, Material, Measurement, Outputs, Settle,
+                                    Tap, TimeStep)
 from vtap_scenario.tap_profile import PRESETS, PROFILE_NAMES, TapProfile, resolve_profile
 
 __all__ = ["FieldError", "ScenarioError", "HourglassScenario", "is_hourglass_mapping", "load_hourglass",
            "Psd", "Scenario", "from_mapping", "load", "load_file", "load_psd",
-           "load_text", "parse_fill", "Container", "Fill", "FillColumn", "Material", "Measurement", "Outputs",
-           "Settle", "Tap", "TimeStep", "PRESETS", "PROFILE_NAMES", "TapProfile", "resolve_profile"]
+           "load_text", "parse_fill", "Container", "Fill", "FillColumn", "FillStages", "Material", "Measurement",
+           "Outputs", "Settle", "Tap", "TimeStep", "PRESETS", "PROFILE_NAMES", "TapProfile", "resolve_profile"]

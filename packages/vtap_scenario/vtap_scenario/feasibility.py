@@ -8,7 +8,7 @@ import math
 from typing import TYPE_CHECKING
 
 from vtap_scenario.errors import ScenarioError, did_you_mean
-from vtap_scenario.sections import MAX_INSERTION_PACKING_FRACTION
+from vtap_scenario.sections import MAX_INSERTION_PACKING_FRACTION, MAX_STAGES
 
 if TYPE_CHECKING:
     from vtap_scenario.scenario import Scenario
@@ -54,12 +54,16 @@ def fill_solid_volume_m3(s: "Scenario") -> float:
 def check_fill_fits(s: "Scenario") -> None:
     """The grains must fit, without overlap, in the insertion column inside the cylinder (as vtap_engine.insertion
     places them: a column of the cylinder's radius holding the solid volume at the packing fraction, plus one largest
-    diameter so that the biggest grains fit whole)."""
+    diameter so that the biggest grains fit whole). A pour in batches (fill.stages) needs room for one batch's
+    column at the base and for the last one above the bed of the others."""
     radius_m = s.container.diameter_m / 2
     area_m2 = math.pi * radius_m**2
     d_max = s.psd.max_diameter_m
     col = s.fill.column
-    volume_m3 = fill_solid_volume_m3(s)
+    stages = s.fill.stages
+    volume_m3 = fill_solid_volume_m3(s) / stages.count  # each batch has a column of its own
+    if stages.count > 1:
+        check_last_batch_fits(s)
     room_m = s.container.height_m - col.z_bottom_m  # the column must stay inside the wall, or grains spill
     amount_field = "fill.mass_kg" if s.fill.mass_kg is not None else "fill.count"
     amount = s.fill.mass_kg if s.fill.mass_kg is not None else s.fill.count
@@ -69,7 +73,7 @@ def check_fill_fits(s: "Scenario") -> None:
     if col.packing_fraction is not None:
         height_m = volume_m3 / (col.packing_fraction * area_m2) + d_max
         if height_m > room_m:
-            max_volume_m3 = col.packing_fraction * area_m2 * (room_m - d_max)
+            max_volume_m3 = col.packing_fraction * area_m2 * (room_m - d_max) * stages.count
             if s.fill.mass_kg is not None:
                 limit = f"<= {max_volume_m3 * s.materials[s.fill.material].density_kgpm3:.4g} kg"
             else:
@@ -94,6 +98,40 @@ def check_fill_fits(s: "Scenario") -> None:
                             f">= {min_height_m:.4g} m for this fill",
                             f"the grains would need a packing fraction of {needed:.3g} in the column; random "
                             f"insertion cannot place them above {MAX_INSERTION_PACKING_FRACTION}")
+
+
+# A poured bed of spheres is denser than this (random loose packing ~0.55), so a bed estimated at it is never lower
+# than the real one and the last batch's column is never placed higher than estimated.
+LOOSEST_POURED_PACKING = 0.5
+
+
+def last_batch_top_m(s: "Scenario", count: int) -> float:
+    """Where the last of count batches' column would end: fill.stages.gap_m above the bed of the others (estimated at
+    LOOSEST_POURED_PACKING, plus a largest grain on top)."""
+    area_m2 = math.pi * (s.container.diameter_m / 2) ** 2
+    d_max = s.psd.max_diameter_m
+    col, stages = s.fill.column, s.fill.stages
+    batch_volume_m3 = fill_solid_volume_m3(s) / count
+    bed_m = (count - 1) * batch_volume_m3 / (LOOSEST_POURED_PACKING * area_m2) + d_max
+    if col.height_m is not None:
+        batch_m = col.height_m
+    else:
+        batch_m = batch_volume_m3 / (col.packing_fraction * area_m2) + d_max
+    return max(col.z_bottom_m, bed_m + stages.gap_m) + batch_m
+
+
+def check_last_batch_fits(s: "Scenario") -> None:
+    """The last batch's column, placed above the bed of all the others, must stay inside the wall."""
+    count, height_m = s.fill.stages.count, s.container.height_m
+    top_m = last_batch_top_m(s, count)
+    if top_m <= height_m:
+        return
+    fitting = [n for n in range(count + 1, MAX_STAGES + 1) if last_batch_top_m(s, n) <= height_m]
+    allowed = f">= {fitting[0]}" if fitting else "none here: the bed alone nearly fills the container"
+    raise ScenarioError("fill.stages.count", count, allowed,
+                        f"the last batch's column would reach {top_m:.4g} m, above container.height_m = {height_m:g} m "
+                        f"(the bed of the batches before it estimated at a packing of {LOOSEST_POURED_PACKING}; "
+                        "more batches make each column shorter, or make the container taller, or pour less)")
 
 
 def check_all(s: "Scenario") -> None:

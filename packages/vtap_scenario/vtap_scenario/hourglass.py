@@ -202,6 +202,10 @@ class HourglassScenario:
             # one threshold per run: the discharge's (the fill and the flow share the world)
             raise ScenarioError("time_step.max_overlap_ratio", self.time_step.max_overlap_ratio,
                                 "left out in an hourglass scenario (set hourglass.discharge.max_overlap_ratio)")
+        if self.fill.stages.count != 1:
+            # the upper bulb is filled from one column (vtap_hourglass.filling); the batches are the tap pour's
+            raise ScenarioError("fill.stages.count", self.fill.stages.count, "1 in an hourglass scenario (the glass "
+                                "is filled in one column)")
         d_max = self.psd.max_diameter_m
         if not d_max < glass.cylinder_diameter_m:
             raise ScenarioError("hourglass.glass.cylinder_diameter_m", glass.cylinder_diameter_m,

@@ -16,6 +16,7 @@ from vtap_scenario.tap_profile import (AMPLITUDE, FREQUENCY, IMPACT_DURATION, LI
 NAME = Text(pattern=r"[A-Za-z][A-Za-z0-9_.-]*", max_length=64)
 DEFAULT_INSERTION_PACKING_FRACTION = 0.25  # random insertion jams near 0.38 and slows well before (vtap_engine)
 MAX_INSERTION_PACKING_FRACTION = 0.5       # the engine's insertion refuses more
+MAX_STAGES = 1000                          # batches of a pour (fill.stages.count)
 # The machine stops and the plate rests this long before each scheduled volume reading, as a person reads the cylinder
 # after the tester has stopped. Measured (session 5, 300 soft 2 mm glass spheres, e = 0.5, in a 16 mm cylinder): the
 # read bed height came within 1e-3 grain diameters of its final level 0.26 s after the end of the cycle for the
@@ -70,6 +71,28 @@ class FillColumn:
         return self
 
 
+@dataclass(frozen=True, kw_only=True)
+class FillStages:
+    """A pour in batches: the grains, sampled as for one column, split into count batches in their sampled order;
+    the first is placed in the insertion column, each next one in a column of its own just above the bed once the
+    one before has landed (each batch's column is fill.column.height_m tall, or holds the batch at its
+    packing_fraction). A wide PSD of soft grains needs this at full size: poured from one tall column, its
+    coarse grains land fast enough on fines to overlap them by a third of their radius (Hertz)."""
+
+    count: int = spec(Number(ge=1, le=MAX_STAGES, integer=True),
+                      "number of batches (1: the whole fill in one column, falling together)", default=1)
+    gap_m: float = spec(Number("m", ge=0.0, le=10.0),
+                        "bottom of a later batch's column above the top of the highest grain already poured",
+                        default=0.005)
+    release_speed_mps: float = spec(Number("m/s", gt=0.0, le=100.0),
+                                    "the next batch is placed once the grain speed that settle.max_speed_mps bounds "
+                                    "(settle.speed_quantile) is below this, and the batch before has had the time to "
+                                    "fall its column's height and the gap", default=0.1)
+    max_interval_s: float = spec(Number("s", gt=0.0, le=1e3),
+                                 "and at the latest this long after the batch before (a bed that keeps a few grains "
+                                 "rolling still gets the next batch)", default=0.5)
+
+
 SAMPLINGS = ("mixture", "per_class")
 
 
@@ -120,6 +143,8 @@ class Fill:
                          "for ~50 coarse grains) or per_class (each class to its own share of the mass or count, "
                          "then shuffled)", default="mixture")
     column: FillColumn = section(FillColumn, "insertion column")
+    stages: FillStages = section(FillStages, "a pour in batches, each placed just above the bed (settle.min_time_s "
+                                 "and max_time_s then count from the last batch)")
     settle: Settle = section(Settle, "settle criterion")
 
     def finish(self, path: str) -> "Fill":

@@ -17,6 +17,10 @@ Stepping rules (why the physics does not depend on when anything is called, only
   its threshold and the fastest grain (or the settle.speed_quantile of the grains' speeds) below
   settle.max_speed_mps at every check for settle.hold_time_s (so a momentary lull on impact, or a few grains still
   falling onto a quiet bed, does not end the pour).
+- Pour in batches (fill.stages.count > 1): at a settle check, the next batch is placed just above the bed once the
+  one before has had its free-fall time and the grains are slower than stages.release_speed_mps (or
+  stages.max_interval_s has passed); the settle test starts with the last batch. dt is set at the start for the
+  smallest grain of all batches.
 - Program: see plate_commands (install at deterministic times, never past the horizon, readings at the first step
   at or after the commanded time).
 - until_s only splits batches (publishing times); it never changes the steps taken.
@@ -113,6 +117,11 @@ class _Pour:
     speed_quantile: float = 1.0
     hold_time_s: float = 0.0
     quiet_since_s: Optional[float] = None  # sim time of the first check of the current run of quiet checks
+    fill: Optional[Fill] = None
+    pending: List[np.ndarray] = field(default_factory=list)  # radii of the batches still to place (fill.stages)
+    batches: int = 1
+    released_s: float = 0.0  # sim time the latest batch was placed (the settle test's min/max time count from it)
+    fall_s: float = 0.0      # free-fall time over that batch's column and gap: the earliest the next one follows
 
 
 class Experiment:
@@ -168,21 +177,51 @@ class Experiment:
     # ---- pour --------------------------------------------------------------------------------------------------
     def start_pour(self, fill: Optional[Fill] = None, psd: Optional[Psd] = None,
                    settle_ke_per_grain_j: float = 0.0) -> int:
-        """Sample and place the grains, set dt and start the fall. Returns the grain count (FieldError if bad)."""
+        """Sample the grains, place the first batch (all of them unless fill.stages.count > 1), set dt and start the
+        fall. Returns the grain count of the whole fill (FieldError if bad)."""
         if self.mode != EMPTY:
             raise FieldError("fill", self.mode, "an empty container (reset or load the scenario again first)")
-        plan = world_builder.plan_fill(self.scenario, fill=fill, psd=psd)
+        fill = fill or self.scenario.fill
+        batches = world_builder.sample_batches(self.scenario, fill, psd)
+        plan = world_builder.plan_batch(self.scenario, fill, batches[0], 0, float(fill.column.z_bottom_m))
         world_builder.add_fill(self.world, self.ids, plan)
-        world_builder.set_time_step(self.world, self.scenario.time_step)
-        settle = (fill or self.scenario.fill).settle
+        limit_s = None
+        if len(batches) > 1:  # a later batch may hold the smallest grain, which sets the stable limit
+            d_min_m = 2.0 * min(float(b.min()) for b in batches)
+            limit_s = world_builder.critical_dt_s(self.scenario, fill, d_min_m)
+        world_builder.set_time_step(self.world, self.scenario.time_step, limit_s)
+        settle = fill.settle
         ke = settle_ke_per_grain_j if settle_ke_per_grain_j > 0 else settle.kinetic_energy_per_grain_j
         self._pour = _Pour(start_time_s=self.time_s, start_step=int(self.world.step_count),
                            settle_ke_per_grain_j=ke, min_time_s=settle.min_time_s, max_time_s=settle.max_time_s,
-                           count=plan.count, max_speed_mps=settle.max_speed_mps,
-                           speed_quantile=settle.speed_quantile, hold_time_s=settle.hold_time_s)
+                           count=sum(int(b.size) for b in batches), max_speed_mps=settle.max_speed_mps,
+                           speed_quantile=settle.speed_quantile, hold_time_s=settle.hold_time_s, fill=fill,
+                           pending=batches[1:], batches=len(batches), released_s=self.time_s,
+                           fall_s=self._fall_time_s(plan, fill))
         self._cache_totals()
         self.mode = POURING
-        return plan.count
+        return self._pour.count
+
+    def _fall_time_s(self, plan: world_builder.FillPlan, fill: Fill) -> float:
+        drop_m = plan.column_top_m - plan.column_bottom_m + float(fill.stages.gap_m)
+        return math.sqrt(2.0 * drop_m / self.scenario.gravity_mps2) if self.scenario.gravity_mps2 > 0 else 0.0
+
+    def pour_batches(self) -> tuple[int, int]:
+        """(batches placed, batches in all) of the pour under way; (0, 0) when none is."""
+        p = self._pour
+        return (p.batches - len(p.pending), p.batches) if p else (0, 0)
+
+    def _place_next_batch(self, p: _Pour) -> None:
+        fill = p.fill
+        assert fill is not None
+        index = p.batches - len(p.pending)
+        bottom_m = world_builder.next_batch_bottom_m(self.world, fill)
+        plan = world_builder.plan_batch(self.scenario, fill, p.pending.pop(0), index, bottom_m)
+        world_builder.add_fill(self.world, self.ids, plan)
+        p.released_s = self.time_s
+        p.fall_s = self._fall_time_s(plan, fill)
+        p.quiet_since_s = None
+        self._cache_totals()
 
     def cancel_pour(self) -> None:
         """Stop settling where the bed is (it counts as poured, not settled)."""
@@ -226,23 +265,32 @@ class Experiment:
         if (int(self.world.step_count) - p.start_step) % self.settle_check_steps:
             return
         elapsed = self.time_s - p.start_time_s
-        ke = float(self.world.kinetic_energy_j()) / max(1, p.count)
         speed = world_builder.settle_speed_mps(self.world, p.speed_quantile)
-        quiet = elapsed >= p.min_time_s and ke < p.settle_ke_per_grain_j and speed < p.max_speed_mps
+        if p.pending:  # a pour in batches: the next one once the last has fallen and the bed is (nearly) still
+            stages = p.fill.stages
+            since = self.time_s - p.released_s
+            if since >= p.fall_s and (speed < stages.release_speed_mps or since >= stages.max_interval_s):
+                self._place_next_batch(p)
+            return
+        settling = self.time_s - p.released_s  # the settle test's clock starts with the last batch
+        ke = float(self.world.kinetic_energy_j()) / max(1, p.count)
+        quiet = settling >= p.min_time_s and ke < p.settle_ke_per_grain_j and speed < p.max_speed_mps
         which = world_builder.settle_speed_name(p.speed_quantile)
         if not quiet:
             p.quiet_since_s = None
         elif p.quiet_since_s is None:
             p.quiet_since_s = elapsed
+        staged = (f" ({settling:.4g} s after the last of {p.batches} batches, fill.stages)" if p.batches > 1 else "")
         if quiet and elapsed - p.quiet_since_s >= p.hold_time_s:
-            message = (f"settled after {elapsed:.4g} s of sim time: kinetic energy per grain {ke:.3g} J < "
+            message = (f"settled after {elapsed:.4g} s of sim time{staged}: kinetic energy per grain {ke:.3g} J < "
                        f"{p.settle_ke_per_grain_j:.3g} J and {which} {speed:.3g} m/s < {p.max_speed_mps:.3g} m/s "
                        f"since {p.quiet_since_s:.4g} s")
             self._finish_pour(True, message, result)
-        elif elapsed >= p.max_time_s:
+        elif settling >= p.max_time_s:
             # each criterion with its threshold: a bed can be still on average while one grain keeps rattling
             verdict = {True: "met", False: "not met"}
-            message = (f"not settled after {elapsed:.4g} s (settle.max_time_s): kinetic energy per grain {ke:.3g} J "
+            message = (f"not settled after {elapsed:.4g} s{staged} (settle.max_time_s): kinetic energy per grain "
+                       f"{ke:.3g} J "
                        f"(settle.kinetic_energy_per_grain_j {p.settle_ke_per_grain_j:.3g} J: "
                        f"{verdict[ke < p.settle_ke_per_grain_j]}), {which} {speed:.3g} m/s "
                        f"(settle.max_speed_mps {p.max_speed_mps:.3g} m/s: {verdict[speed < p.max_speed_mps]})")

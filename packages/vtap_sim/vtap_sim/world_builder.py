@@ -4,6 +4,7 @@ Everything physical comes from the scenario (vtap_scenario.Scenario) and is done
 
     world, ids = build_world(scenario, threads=0)       # materials + cylinder, no grains yet
     fill = plan_fill(scenario)                          # sampled diameters + non-overlapping insertion column
+                                                        # (the first batch of a pour in batches: plan_batch)
     add_fill(world, ids, fill)                          # grains added (at rest, in the air)
     set_time_step(world, scenario.time_step)            # fixed dt_s (checked) or a fraction of critical_dt_s()
     check_time_step(scenario)                           # at load: dt_s against the stable limit, no grains needed
@@ -117,37 +118,68 @@ def settle_speed_name(speed_quantile: float = 1.0) -> str:
 def plan_fill(scenario: Scenario, fill: Optional[Fill] = None, psd: Optional[Psd] = None) -> FillPlan:
     """Sample the fill's grains from the PSD (scenario.fill_seed) and place them without overlap in its column.
 
-    fill / psd override the scenario's sections (the Pour action's fill_yaml / psd_yaml)."""
-    ve = _engine()
+    fill / psd override the scenario's sections (the Pour action's fill_yaml / psd_yaml). A pour in batches
+    (fill.stages.count > 1) plans its first batch here and the others with plan_batch as the bed grows."""
+    fill = fill or scenario.fill
+    batches = sample_batches(scenario, fill, psd)
+    return plan_batch(scenario, fill, batches[0], 0, float(fill.column.z_bottom_m))
+
+
+def sample_batches(scenario: Scenario, fill: Optional[Fill] = None, psd: Optional[Psd] = None) -> list[np.ndarray]:
+    """The fill's grain radii (m) as sampled, split in their sampled order into fill.stages.count batches of
+    (nearly) equal counts; one batch holding them all for a pour from one column."""
     fill = fill or scenario.fill
     diameters, _ = sample_fill(scenario, fill, psd)
+    radii = 0.5 * np.asarray(diameters, dtype=np.float64)
+    if 0 < radii.size < fill.stages.count:
+        amount_field, amount = ("fill.count", fill.count) if fill.count is not None else ("fill.mass_kg", fill.mass_kg)
+        raise FieldError(amount_field, amount, f"enough for at least fill.stages.count = {fill.stages.count} grains",
+                         f"{radii.size} sampled")
+    return [np.ascontiguousarray(b) for b in np.array_split(radii, fill.stages.count)]
+
+
+def plan_batch(scenario: Scenario, fill: Fill, radii_m: np.ndarray, index: int, bottom_m: float) -> FillPlan:
+    """Place batch `index` of a pour (radii_m) without overlap in a column of the cylinder from bottom_m up: as
+    tall as fill.column.height_m, or holding the batch at fill.column.packing_fraction. Batch 0 is the whole fill
+    of a pour from one column."""
+    ve = _engine()
     seed = int(scenario.seed + fill.seed_offset)  # the sampling's seed, mixed for the placement below
     amount_field, amount = ("fill.count", fill.count) if fill.count is not None else ("fill.mass_kg", fill.mass_kg)
-    radii = 0.5 * np.asarray(diameters, dtype=np.float64)
+    radii = np.asarray(radii_m, dtype=np.float64)
     if radii.size == 0:
         raise FieldError(amount_field, amount, "enough for at least one grain")
     container = scenario.container
     radius_m = 0.5 * container.diameter_m
     column = fill.column
-    bottom = float(column.z_bottom_m)
     if column.height_m is not None:
         height = float(column.height_m)
     else:
         height = ve.insertion.region_height_for(radii, radius_m=radius_m, packing_fraction=column.packing_fraction)
-    top = bottom + height
+    top = bottom_m + height
     if top > container.height_m:
-        raise FieldError(amount_field, amount, f"a fill whose insertion column fits below container.height_m = "
+        which = "insertion column" if index == 0 else f"column of batch {index + 1} (fill.stages)"
+        raise FieldError(amount_field, amount, f"a fill whose {which} fits below container.height_m = "
                          f"{container.height_m:g} m", f"the sampled grains need a column up to {top:.4g} m")
-    region = ve.insertion.CylinderRegion(radius_m, bottom, top)
-    place_seed = (seed * SAMPLE_SEED_MIX + 1) % 2**64
+    region = ve.insertion.CylinderRegion(radius_m, bottom_m, top)
+    place_seed = (seed * SAMPLE_SEED_MIX + 1 + index) % 2**64
     try:
         positions = ve.insertion.place_without_overlap(radii, region, seed=place_seed)
     except (ValueError, RuntimeError) as exc:
         raise FieldError(amount_field, amount, "a fill that fits without overlap in its insertion column",
                          f"{exc} (raise fill.column.height_m or lower fill.column.packing_fraction)") from None
     order = ve.insertion.spatial_order(positions)  # neighbours in space become neighbours in memory (faster steps)
-    return FillPlan(radii_m=radii[order], positions_m=positions[order], material=fill.material, column_bottom_m=bottom,
-                    column_top_m=top)
+    return FillPlan(radii_m=radii[order], positions_m=positions[order], material=fill.material,
+                    column_bottom_m=bottom_m, column_top_m=top)
+
+
+def next_batch_bottom_m(world: Any, fill: Fill) -> float:
+    """Where a later batch's column starts: fill.stages.gap_m above the top of the highest grain poured, and not
+    below fill.column.z_bottom_m (heights as plan_batch takes them: the container rests at z = 0 while pouring)."""
+    xyz = np.asarray(world.positions)
+    if xyz.size == 0:
+        return float(fill.column.z_bottom_m)
+    top = float(np.max(xyz[:, 2] + np.asarray(world.radii)))
+    return max(float(fill.column.z_bottom_m), top + float(fill.stages.gap_m))
 
 
 def add_fill(world: Any, ids: WorldIds, plan: FillPlan) -> np.ndarray:
@@ -155,12 +187,13 @@ def add_fill(world: Any, ids: WorldIds, plan: FillPlan) -> np.ndarray:
     return world.add_spheres(plan.positions_m, plan.radii_m, material=ids.materials[plan.material])
 
 
-def set_time_step(world: Any, time_step: TimeStep) -> float:
+def set_time_step(world: Any, time_step: TimeStep, limit_s: Optional[float] = None) -> float:
     """Set dt_s: the fixed value (rejected above the engine's stable limit, naming time_step.dt_s) or
-    critical_fraction x critical_dt_s(); and the blow-up threshold max_overlap_ratio. Needs the grains (the limit
-    depends on the smallest one). Returns dt_s."""
+    critical_fraction x the limit; and the blow-up threshold max_overlap_ratio. The limit is the world's
+    critical_dt_s() (it depends on the smallest grain, so the grains must be in), or limit_s when grains still to
+    come are smaller (a pour in batches: critical_dt_s(scenario, ...) of its smallest grain). Returns dt_s."""
     world.max_overlap_ratio = float(time_step.max_overlap_ratio)
-    limit = float(world.critical_dt_s())
+    limit = float(world.critical_dt_s()) if limit_s is None else min(float(limit_s), float(world.critical_dt_s()))
     if time_step.dt_s is not None:
         if not time_step.dt_s <= limit:
             raise FieldError("time_step.dt_s", time_step.dt_s, f"<= {limit:.4g} s (the engine's stable limit "
@@ -171,13 +204,14 @@ def set_time_step(world: Any, time_step: TimeStep) -> float:
     return float(world.dt_s)
 
 
-def critical_dt_s(scenario: Scenario) -> float:
+def critical_dt_s(scenario: Scenario, fill: Optional[Fill] = None, min_diameter_m: Optional[float] = None) -> float:
     """The engine's stable limit for this scenario before any grain exists: a probe world with the scenario's
-    materials, cylinder and one grain of the PSD's smallest diameter (the limit's worst case)."""
+    materials, cylinder and one grain of the fill's material, as small as min_diameter_m or the PSD's smallest
+    diameter (the limit's worst case)."""
+    fill = fill or scenario.fill
     world, ids = build_world(scenario, threads=1)
-    r_min = 0.5 * scenario.psd.min_diameter_m
-    world.add_sphere((0.0, 0.0, 0.5 * scenario.container.height_m), r_min,
-                     material=ids.materials[scenario.fill.material])
+    d_min = scenario.psd.min_diameter_m if min_diameter_m is None else float(min_diameter_m)
+    world.add_sphere((0.0, 0.0, 0.5 * scenario.container.height_m), 0.5 * d_min, material=ids.materials[fill.material])
     return float(world.critical_dt_s())
 
 

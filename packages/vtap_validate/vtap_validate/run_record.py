@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import sys
 import time
-from typing import Any, Dict, TextIO
+from typing import Any, Callable, Dict, TextIO, Tuple
 
 from vtap_scenario import Scenario
 from vtap_validate.provenance import engine_version, run_code_version
@@ -38,10 +38,12 @@ def core_packing_fraction(exp) -> float:
 class PourStatus:
     """A status line at most every every_s seconds of wall time while a bed settles (a tri-modal pour runs for
     most of an hour): the sim time against the settle limit, the kinetic energy and the grain speed (the fastest's, or
-    settle.speed_quantile's) against their thresholds."""
+    settle.speed_quantile's) against their thresholds; of a pour in batches (fill.stages), how many are placed
+    (batches: Experiment.pour_batches)."""
 
-    def __init__(self, scenario: Scenario, stream: TextIO, every_s: float = 60.0) -> None:
-        self.scenario, self.stream, self.every_s = scenario, stream, every_s
+    def __init__(self, scenario: Scenario, stream: TextIO, every_s: float = 60.0,
+                 batches: Callable[[], Tuple[int, int]] = lambda: (1, 1)) -> None:
+        self.scenario, self.stream, self.every_s, self.batches = scenario, stream, every_s, batches
         self._last = time.monotonic()
 
     def __call__(self, elapsed_s: float, kinetic_energy_per_grain_j: float, speed_mps: float) -> None:
@@ -52,10 +54,14 @@ class PourStatus:
             return
         self._last = now
         settle = self.scenario.fill.settle
-        print(f"vtap validate: {self.scenario.name}: pouring: {elapsed_s:.3f} of at most {settle.max_time_s:g} s "
-              f"simulated, kinetic energy per grain {kinetic_energy_per_grain_j:.3g} J (settled below "
-              f"{settle.kinetic_energy_per_grain_j:.3g} J), {settle_speed_name(settle.speed_quantile)} "
-              f"{speed_mps:.3g} m/s (settled below {settle.max_speed_mps:.3g} m/s)", file=self.stream, flush=True)
+        placed, total = self.batches()
+        clock = (f"{elapsed_s:.3f} s simulated, batch {placed} of {total} placed (then at most "
+                 f"{settle.max_time_s:g} s after the last)" if total > 1
+                 else f"{elapsed_s:.3f} of at most {settle.max_time_s:g} s simulated")
+        print(f"vtap validate: {self.scenario.name}: pouring: {clock}, kinetic energy per grain "
+              f"{kinetic_energy_per_grain_j:.3g} J (settled below {settle.kinetic_energy_per_grain_j:.3g} J), "
+              f"{settle_speed_name(settle.speed_quantile)} {speed_mps:.3g} m/s (settled below "
+              f"{settle.max_speed_mps:.3g} m/s)", file=self.stream, flush=True)
 
 
 class _LineStream:
@@ -103,7 +109,7 @@ def _run(scenario: Scenario, threads: int, stream: TextIO) -> Dict[str, Any]:
     started = time.monotonic()
     exp = Experiment(scenario, threads=threads)
     print(f"vtap validate: {scenario.name}: pouring ...", file=stream, flush=True)
-    poured = pour(exp, progress=PourStatus(scenario, stream))
+    poured = pour(exp, progress=PourStatus(scenario, stream, batches=exp.pour_batches))
     overlap_poured = float(exp.diagnostics().get("max_overlap_ratio", float("nan")))
     core_poured = core_packing_fraction(exp)
     print(f"vtap validate: {scenario.name}: {poured.message}; {poured.state.particle_count} grains, "

@@ -60,6 +60,9 @@ def _explain(case: int, s, rec, mode: str) -> str:
         parts.append("proportions assumed (mass 70:20:10)")
     else:
         parts.append("tap count not given by the paper")
+    if s.fill.stages.count > 1:
+        parts.append(f"poured in {s.fill.stages.count} batches, each dropped onto the bed from a short height "
+                     "(fill.stages; the paper does not describe its pour)")
     parts.append("material parameters not given by the paper")
     return "; ".join(parts)
 
