@@ -6,6 +6,9 @@ the engine version, so a second `vtap validate` (or the docs) reuses it and any 
 again. The Python code that made it is recorded beside the key (vtap_validate.provenance.run_code_version).
 Several checks share runs (the USP curves serve the compaction, intensity and flowability checks).
 
+A run keeps its settled bed in poured/ until its record is stored, so a run stopped during its taps (hours at
+full size) taps that bed when it is asked for again instead of pouring again (vtap_validate.poured_bed).
+
 A check that needs several runs at once (an ensemble of seeds) asks run_many: with jobs > 1 the missing runs go to
 that many worker processes side by side, sharing the cores of one run (threads) between them. Small beds use two
 cores better as two one-thread runs than as one two-thread run, and a run's figures do not depend on the thread
@@ -16,6 +19,7 @@ from __future__ import annotations
 import hashlib
 import json
 import pathlib
+import shutil
 import sys
 from typing import Any, Dict, List, Mapping, Optional, Sequence, TextIO
 
@@ -73,6 +77,11 @@ class RunCache:
     def path_for(self, scenario: Scenario) -> pathlib.Path:
         return self.directory / f"{scenario.name}-{run_key(scenario)}.json"
 
+    def poured_dir_for(self, scenario: Scenario) -> pathlib.Path:
+        """Where a run keeps its settled bed until its record is stored (vtap_validate.poured_bed): a run stopped
+        during its taps resumes from there."""
+        return self.directory / "poured" / f"{scenario.name}-{run_key(scenario)}"
+
     def cached(self, scenario: Scenario, require: Sequence[str] = ()) -> Optional[Dict[str, Any]]:
         """The stored record, unless there is none or it lacks a key of `require` (a record older than the figure)."""
         path = self.path_for(scenario)
@@ -93,7 +102,7 @@ class RunCache:
             print(f"vtap validate: {scenario.name}: reusing {self.path_for(scenario)}{other}", file=self.stream,
                   flush=True)
             return record
-        return self._store(scenario, run_guarded(scenario, self.threads, self.stream))
+        return self._store(scenario, run_guarded(scenario, self.threads, self.stream, self.poured_dir_for(scenario)))
 
     @property
     def worker_threads(self) -> int:
@@ -109,7 +118,7 @@ class RunCache:
             workers = min(self.jobs, len(missing))
             print(f"vtap validate: {len(missing)} runs, {workers} side by side ({self.worker_threads} thread(s) "
                   f"each)", file=self.stream, flush=True)
-            calls = [(s, self.worker_threads) for s in missing]
+            calls = [(s, self.worker_threads, self.poured_dir_for(s)) for s in missing]
             # each stored as it finishes: a suite stopped later keeps the finished ones
             for k, (index, result) in enumerate(side_by_side.as_completed(run_in_worker, calls, workers), start=1):
                 s = missing[index]
@@ -125,6 +134,7 @@ class RunCache:
         partial.write_text(json.dumps(record, indent=1) + "\n", encoding="utf-8")
         partial.replace(path)
         self._memory[path.name] = record
+        shutil.rmtree(self.poured_dir_for(scenario), ignore_errors=True)  # the record holds what the bed was kept for
         return record
 
 

@@ -5,9 +5,10 @@ with "error". Status lines go to a stream: a pour's progress at most once a minu
 """
 from __future__ import annotations
 
+import pathlib
 import sys
 import time
-from typing import Any, Callable, Dict, TextIO, Tuple
+from typing import Any, Callable, Dict, Optional, TextIO, Tuple
 
 from vtap_scenario import Scenario
 from vtap_validate.provenance import engine_version, run_code_version
@@ -78,17 +79,20 @@ class _LineStream:
         return False
 
 
-def run_in_worker(scenario: Scenario, threads: int) -> Dict[str, Any]:
-    return run_guarded(scenario, threads, _LineStream())
+def run_in_worker(scenario: Scenario, threads: int, poured_dir: Optional[pathlib.Path] = None) -> Dict[str, Any]:
+    return run_guarded(scenario, threads, _LineStream(), poured_dir)
 
 
-def run_guarded(scenario: Scenario, threads: int, stream: TextIO) -> Dict[str, Any]:
-    """The run's record; a run the engine stops gives a record with "error"."""
+def run_guarded(scenario: Scenario, threads: int, stream: TextIO,
+                poured_dir: Optional[pathlib.Path] = None) -> Dict[str, Any]:
+    """The run's record; a run the engine stops gives a record with "error". With poured_dir the settled bed is kept
+    there (vtap_validate.poured_bed), and a bed kept there by an earlier run of the same scenario and code that was
+    stopped before its record was stored is tapped instead of pouring again."""
     import vtap_engine
 
     started = time.monotonic()
     try:
-        return _run(scenario, threads, stream)
+        return _run(scenario, threads, stream, poured_dir)
     except (vtap_engine.BlowUpError, RuntimeError) as exc:  # the engine refused to go on: a finding, kept
         record = {"scenario": scenario.name, "error": f"{type(exc).__name__}: {exc}",
                   "engine_version": engine_version(), "run_code": run_code_version(),
@@ -98,23 +102,46 @@ def run_guarded(scenario: Scenario, threads: int, stream: TextIO) -> Dict[str, A
         return record
 
 
-def _run(scenario: Scenario, threads: int, stream: TextIO) -> Dict[str, Any]:
-    from vtap_bringup.headless_run import pour, run_taps, summarise
-    from vtap_bringup.progress import TapProgress
+def _pour(scenario: Scenario, threads: int, stream: TextIO,
+          poured_dir: Optional[pathlib.Path]) -> Tuple[Any, Any, Dict[str, float], bool]:
+    """(experiment on the settled bed, PourFinished, figures right after the pour, resumed from a kept bed?)."""
+    from vtap_bringup.headless_run import pour
     from vtap_sim.experiment import Experiment
+
+    from vtap_validate import poured_bed
+
+    started = time.monotonic()
+    if poured_dir is not None:
+        kept, why_not = poured_bed.load(poured_dir, scenario, threads)
+        if kept is not None:
+            print(f"vtap validate: {scenario.name}: tapping the poured bed kept in {poured_dir}", file=stream,
+                  flush=True)
+            return (*kept, True)
+        if why_not != "no poured bed kept":
+            print(f"vtap validate: {scenario.name}: pouring again ({why_not}, {poured_dir})", file=stream,
+                  flush=True)
+    exp = Experiment(scenario, threads=threads)
+    print(f"vtap validate: {scenario.name}: pouring ...", file=stream, flush=True)
+    poured = pour(exp, progress=PourStatus(scenario, stream, batches=exp.pour_batches))
+    figures = {"max_overlap_ratio_poured": float(exp.diagnostics().get("max_overlap_ratio", float("nan"))),
+               "core_packing_fraction": core_packing_fraction(exp), "pour_wall_time_s": time.monotonic() - started}
+    if poured_dir is not None and not scenario.pour_only:
+        poured_bed.save(poured_dir, scenario, exp, poured, figures)
+    return exp, poured, figures, False
+
+
+def _run(scenario: Scenario, threads: int, stream: TextIO, poured_dir: Optional[pathlib.Path] = None) -> Dict[str, Any]:
+    from vtap_bringup.headless_run import run_taps, summarise
+    from vtap_bringup.progress import TapProgress
 
     from vtap_validate.radial import radial_packing
     from vtap_validate.structure import interior_order
 
     started = time.monotonic()
-    exp = Experiment(scenario, threads=threads)
-    print(f"vtap validate: {scenario.name}: pouring ...", file=stream, flush=True)
-    poured = pour(exp, progress=PourStatus(scenario, stream, batches=exp.pour_batches))
-    overlap_poured = float(exp.diagnostics().get("max_overlap_ratio", float("nan")))
-    core_poured = core_packing_fraction(exp)
+    exp, poured, figures, resumed = _pour(scenario, threads, stream, poured_dir)
     print(f"vtap validate: {scenario.name}: {poured.message}; {poured.state.particle_count} grains, "
           f"apparent packing {poured.state.apparent_packing_fraction:.4f} "
-          f"({time.monotonic() - started:.0f} s)", file=stream, flush=True)
+          f"({figures['pour_wall_time_s']:.0f} s)", file=stream, flush=True)
     taps = None
     if not scenario.pour_only:
         # the scenario's name on every line: runs side by side (run_many) share one stream
@@ -125,9 +152,12 @@ def _run(scenario: Scenario, threads: int, stream: TextIO) -> Dict[str, Any]:
     record = result.to_dict()
     record["engine_version"] = engine_version()
     record["run_code"] = run_code_version()
-    record["wall_time_s"] = time.monotonic() - started
-    record["pour"]["core_packing_fraction"] = core_poured
-    record["max_overlap_ratio_poured"] = overlap_poured
+    # a resumed run's wall time: the kept pour's and this run's taps
+    record["wall_time_s"] = time.monotonic() - started + (figures["pour_wall_time_s"] if resumed else 0.0)
+    if resumed:
+        record["resumed_after_pour"] = True
+    record["pour"]["core_packing_fraction"] = figures["core_packing_fraction"]
+    record["max_overlap_ratio_poured"] = figures["max_overlap_ratio_poured"]
     record["max_overlap_ratio_end"] = float(exp.diagnostics().get("max_overlap_ratio", float("nan")))
     record["end_structure"] = interior_order(exp)
     record["end_radial_packing"] = radial_packing(exp)
