@@ -10,7 +10,7 @@ import pytest
 from geometry_msgs.msg import PoseStamped
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import PointCloud2
-from vtap_interfaces.action import RunTaps
+from vtap_interfaces.action import Pour, RunTaps
 
 
 REPO = pathlib.Path(__file__).resolve().parent.parent
@@ -134,6 +134,24 @@ def test_a_goal_while_a_program_runs_is_refused_and_cancel_leaves_the_bed_at_res
     status, again = lab.run_taps(tiny_goal(tap_schedule=[1]), timeout_s=300)
     assert status == SUCCEEDED, again.message
     assert again.apparent_density_kgpm3[0] == pytest.approx(result.apparent_density_kgpm3[-1], rel=1e-6)
+
+
+def test_a_pour_in_batches_reports_the_grains_inserted_so_far(lab):
+    # a Pour goal's own fill in three batches (fill.stages): the feedback counts the grains placed against the fill's.
+    # Each batch waits the whole max_interval_s (a release speed no bed reaches): 0.4 s of sim time inserting, about
+    # a second of wall time here, against feedback every 0.25 s
+    response = lab.load_scenario(path=str(TINY))
+    assert response.accepted, response.message
+    feedback = []
+    fill = ("material: glass_softer\ncount: 120\n"
+            "stages:\n  count: 3\n  release_speed_mps: 1.0e-9\n  max_interval_s: 0.2\n"
+            "settle:\n  kinetic_energy_per_grain_j: 1.0e-9\n  min_time_s: 0.08\n  max_time_s: 0.6\n")
+    status, result = lab.pour(Pour.Goal(fill_yaml=fill), on_feedback=feedback.append, timeout_s=300)
+    assert status == SUCCEEDED and result.success, result.message
+    assert "after the last of 3 batches" in result.message and result.metrics.particle_count == 120
+    inserting = [fb for fb in feedback if fb.phase == "inserting"]
+    assert inserting and all(fb.total == 120 and fb.inserted in (40, 80) for fb in inserting), feedback
+    assert feedback[-1].phase == "settled" and feedback[-1].inserted == feedback[-1].total == 120
 
 
 def test_checkpoint_pause_resume_and_reset(lab, tmp_path):

@@ -64,6 +64,7 @@ def test_a_pour_in_batches_pours_the_grains_of_one_column_at_its_time_step_and_i
     staged = [Experiment(scenario({"count": 4}), threads=1) for _ in range(2)]
     for exp in staged:
         assert exp.start_pour() == 120 and exp.world.n_particles == 30 and exp.pour_batches() == (1, 4)
+        assert exp.pour_grains() == (30, 120)
     # the smallest grain of the fill sets the stable limit, whichever batch holds it
     radii = np.asarray(one.world.radii)
     first = np.asarray(staged[0].world.radii)

@@ -211,6 +211,11 @@ class Experiment:
         p = self._pour
         return (p.batches - len(p.pending), p.batches) if p else (0, 0)
 
+    def pour_grains(self) -> tuple[int, int]:
+        """(grains placed, grains of the whole fill) of the pour under way; (0, 0) when none is."""
+        p = self._pour
+        return (int(self.world.n_particles), p.count) if p else (0, 0)
+
     def _place_next_batch(self, p: _Pour) -> None:
         fill = p.fill
         assert fill is not None

@@ -434,8 +434,10 @@ class SimulationNode(Node):
                 if exp is None or exp.mode != POURING:
                     break
                 _, ke, _ = exp.pour_progress()
-                feedback = Pour.Feedback(phase="falling", inserted=exp.world.n_particles,
-                                         total=exp.world.n_particles, kinetic_energy_j=ke * exp.world.n_particles,
+                placed, batches = exp.pour_batches()
+                inserted, total = exp.pour_grains()  # a pour in batches (fill.stages) inserts as it goes
+                feedback = Pour.Feedback(phase="inserting" if placed < batches else "falling", inserted=inserted,
+                                         total=total, kinetic_energy_j=ke * exp.world.n_particles,
                                          sim_time_s=exp.time_s)
             goal_handle.publish_feedback(feedback)
         outcome = self._pour_outcome
