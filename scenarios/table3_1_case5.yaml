@@ -28,7 +28,9 @@
 # time, bulk packing 0.6497 against the paper's 0.6525, apparent 0.5943, bed 70.8 mm deep, largest overlap 2.4 % of
 # the smaller radius; docs/validation.md). With the mixture draw and the fastest-grain test it had been killed at
 # 0.76 s of sim time after 85 min, not settled. Seed 36 (the table_3_1 check's seed variant; 5047 s beside other
-# runs): settled after 1.075 s, bulk 0.6505, apparent 0.5930; mean of the two beds 0.6501, -0.0024 against the paper.
+# runs): settled after 1.075 s, bulk 0.6505, apparent 0.5930. Seed 37 (2026-12-24, 5851 s beside another run):
+# settled after 1.147 s, bulk 0.6471, apparent 0.5927. Mean of the three beds 0.6491 +/- 0.0018 (sd), -0.0034
+# against the paper.
 # The paper reports 65.25 % for the poured bed. `vtap validate --quick` lists this case's run when the run cache
 # holds it (`vtap validate --full` runs it).
 name: table3_1_case5
