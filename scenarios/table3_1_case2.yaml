@@ -24,7 +24,13 @@
 # here). The fill is therefore poured in 10 batches of 3400 grains, each placed in a column of its own (0.08 m tall)
 # 5 mm above the bed once the one before has landed (at most 0.25 s after it), so that no grain falls more than
 # ~0.09 m onto the bed (~1.3 m/s) instead of up to 0.5 m. The paper does not describe its pour.
-# What to expect: hours here (34k grains; the pour in batches takes ~2.5 s of sim time, the taps 4.5 s).
+# Measured 2026-12-24 (seed 32, one thread beside other runs): every batch came at the 0.25 s cap, the last at 2.25 s
+# of sim time; settled after 2.766 s (0.52 s after the last batch), 4180 s; poured bulk packing 0.6209, apparent
+# 0.6009, bed 0.30 m deep; the largest overlap of the settled bed 9.0 % of the smaller radius. With the guard at 25 %
+# a trial ran through 7 of the 10 batches without a stop.
+# What to expect: hours here: the pour above, then 4.5 s of sim time of taps and rests at ~40 min per second on one
+# thread (not run to the end yet). vtap validate keeps the poured bed in its run cache until the record is stored,
+# so a run stopped during the taps taps that bed when asked again.
 # vtap validate --full runs it; --quick uses table3_1_case2_scaled. The paper reports 64.34 %; our figure is the bulk
 # packing fraction after the last tap (away from the wall, floor and surface), compared in docs/validation.md.
 name: table3_1_case2
@@ -63,7 +69,7 @@ tap:
   max_taps: 12
 time_step:
   critical_fraction: 1.0
-  max_overlap_ratio: 0.35   # grains landing from the tall insertion column (see the header)
+  max_overlap_ratio: 0.35   # as cases 1, 3-5 (see the header: a pour from one column stopped at 35 %)
 outputs:
   particle_publish_period_s: 0.05
   metrics_period_s: 0.1
