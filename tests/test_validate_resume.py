@@ -1,5 +1,7 @@
-"""A run stopped during its taps resumes from its kept poured bed (vtap_validate.poured_bed): the record is the
-uninterrupted run's, bit for bit, and the bed is removed once the record is stored."""
+"""A run stopped at any point goes on from its last kept point (vtap_validate.kept_run) when it is asked for again:
+in the middle of a pour in batches, right after the pour, or in the middle of the tap program. The record is the
+uninterrupted run's, bit for bit (in another process' cache object, with another thread count), and the kept run
+is removed once the record is stored."""
 import io
 import json
 import pathlib
@@ -7,67 +9,100 @@ import pathlib
 import pytest
 
 import vtap_scenario
-from vtap_validate import poured_bed
+from vtap_validate import kept_run
 from vtap_validate.run_cache import RunCache, variant
 
 REPO = pathlib.Path(__file__).resolve().parent.parent
-IGNORED = ("wall_time_s", "resumed_after_pour")
+IGNORED = ("wall_time_s", "resumed")
 
 
 class Stopped(Exception):
-    """Stands in for the end of a session: the process is stopped during the taps."""
+    """Stands in for the end of a session: the process is stopped right after a point was kept."""
 
 
 def _figures(record):
     return {k: v for k, v in record.items() if k not in IGNORED}
 
 
-def test_a_run_stopped_during_its_taps_taps_its_kept_bed_when_asked_again(tmp_path, monkeypatch):
-    import vtap_bringup.headless_run as headless
-
-    scenario = variant(vtap_scenario.load_file(REPO / "scenarios" / "tiny.yaml"), "tiny_resume", {"seed": 8})
-    reference = RunCache(tmp_path / "reference", threads=1).run(scenario)  # uninterrupted
-    assert not (tmp_path / "reference" / "poured").exists() or not any((tmp_path / "reference" / "poured").iterdir())
-
-    cache = RunCache(tmp_path / "cache", threads=1, stream=io.StringIO())
-    run_taps = headless.run_taps
-
-    def stop(*args, **kwargs):
-        raise Stopped()
-
-    monkeypatch.setattr(headless, "run_taps", stop)
-    with pytest.raises(Stopped):
-        cache.run(scenario)
-    kept = cache.poured_dir_for(scenario)
-    assert (kept / poured_bed.WORLD_FILE).is_file() and (kept / poured_bed.POUR_FILE).is_file()
-    assert not cache.path_for(scenario).exists()
-
-    monkeypatch.setattr(headless, "run_taps", run_taps)
-    log = io.StringIO()
-    resumed = RunCache(tmp_path / "cache", threads=2, stream=log).run(scenario)  # another process, more threads
-    assert "tapping the poured bed kept in" in log.getvalue() and "pouring ..." not in log.getvalue()
-    assert resumed["resumed_after_pour"] is True
-    assert _figures(resumed) == _figures(reference)  # the same bits as the uninterrupted run
-    assert not kept.exists()  # the record holds what the bed was kept for
-    assert json.loads(cache.path_for(scenario).read_text(encoding="utf-8"))["resumed_after_pour"] is True
+def tiny(seed, **changes):
+    return variant(vtap_scenario.load_file(REPO / "scenarios" / "tiny.yaml"), "tiny_resume", {"seed": seed, **changes})
 
 
-def test_a_kept_bed_of_another_scenario_or_code_is_poured_again(tmp_path, monkeypatch):
-    import vtap_bringup.headless_run as headless
+def stop_after(monkeypatch, wanted):
+    """Stop the run right after the first kept point for which wanted(phase, taps under way) holds."""
+    keep = kept_run.KeptRun._keep
 
-    scenario = variant(vtap_scenario.load_file(REPO / "scenarios" / "tiny.yaml"), "tiny_resume", {"seed": 9})
-    cache = RunCache(tmp_path, threads=1, stream=io.StringIO())
-    monkeypatch.setattr(headless, "run_taps", lambda *a, **k: (_ for _ in ()).throw(Stopped()))
+    def keep_then_stop(self, exp, phase, poured, figures, taps):
+        keep(self, exp, phase, poured, figures, taps)
+        if wanted(phase, taps):
+            raise Stopped()
+
+    monkeypatch.setattr(kept_run.KeptRun, "_keep", keep_then_stop)
+
+
+def stopped_then_resumed(tmp_path, monkeypatch, scenario, wanted):
+    """(the uninterrupted run's record, the record of a run stopped where wanted says then resumed, its log)."""
+    reference = RunCache(tmp_path / "reference", threads=1, stream=io.StringIO()).run(scenario)
+    assert not any((tmp_path / "reference" / "kept").glob("*"))  # removed once the record is stored
+
+    cache = RunCache(tmp_path / "cache", threads=1, stream=io.StringIO(), keep_every_s=0.0)  # keep at every batch
+    stop_after(monkeypatch, wanted)
     with pytest.raises(Stopped):
         cache.run(scenario)
     monkeypatch.undo()
-    kept = cache.poured_dir_for(scenario)
-    meta = json.loads((kept / poured_bed.POUR_FILE).read_text(encoding="utf-8"))
-    (kept / poured_bed.POUR_FILE).write_text(json.dumps(dict(meta, run_code="0123456789ab")), encoding="utf-8")
-    assert poured_bed.load(kept, scenario, 1) == (None, "the kept bed has another run_code")
-    other = variant(scenario, "tiny_resume", {"seed": 10})
-    assert poured_bed.load(kept, other, 1)[1] == "the kept bed has another scenario"
+    kept = cache.kept_dir_for(scenario)
+    meta = json.loads((kept / kept_run.RUN_FILE).read_text(encoding="utf-8"))
+    assert [p.name for p in kept.glob("step-*")] == [meta["world_file"]]  # only the last point's world
+    assert not cache.path_for(scenario).exists()
+
+    log = io.StringIO()
+    resumed = RunCache(tmp_path / "cache", threads=2, stream=log).run(scenario)  # another process, more threads
+    assert _figures(resumed) == _figures(reference)  # the same bits as the uninterrupted run
+    assert not kept.exists()  # the record holds what the run was kept for
+    assert json.loads(cache.path_for(scenario).read_text(encoding="utf-8"))["resumed"] == resumed["resumed"]
+    return reference, resumed, log.getvalue()
+
+
+def test_a_run_stopped_during_its_taps_goes_on_from_the_last_kept_point(tmp_path, monkeypatch):
+    scenario = tiny(8)
+    _, resumed, log = stopped_then_resumed(
+        tmp_path, monkeypatch, scenario,
+        lambda phase, taps: taps is not None and taps.program_readings)  # past the program's first reading
+    assert "going on with the run kept in" in log and "(tapping, after tap " in log and "pouring ..." not in log
+    assert [r["phase"] for r in resumed["resumed"]] == ["tapping"]
+    assert resumed["wall_time_s"] > 0
+
+
+def test_a_run_stopped_during_a_pour_in_batches_goes_on_pouring(tmp_path, monkeypatch):
+    scenario = tiny(9, **{"fill.stages": {"count": 3, "max_interval_s": 0.1}})
+    reference, resumed, log = stopped_then_resumed(
+        tmp_path, monkeypatch, scenario, lambda phase, taps: phase == kept_run.POURING)
+    assert "(pouring, " in log and "pouring ..." not in log
+    assert [r["phase"] for r in resumed["resumed"]] == ["pouring"]
+    assert "after the last of 3 batches" in reference["pour"]["message"]
+
+
+def test_a_run_stopped_right_after_its_pour_taps_the_kept_bed(tmp_path, monkeypatch):
+    _, resumed, log = stopped_then_resumed(
+        tmp_path, monkeypatch, tiny(10), lambda phase, taps: phase == kept_run.TAPPING and taps is None)
+    assert "(the poured bed; " in log
+    assert resumed["resumed"][0]["phase"] == "tapping"
+
+
+def test_a_kept_run_of_another_scenario_or_code_starts_again(tmp_path, monkeypatch):
+    scenario = tiny(11)
+    cache = RunCache(tmp_path, threads=1, stream=io.StringIO())
+    stop_after(monkeypatch, lambda phase, taps: phase == kept_run.TAPPING)
+    with pytest.raises(Stopped):
+        cache.run(scenario)
+    monkeypatch.undo()
+    kept = cache.kept_dir_for(scenario)
+    meta = json.loads((kept / kept_run.RUN_FILE).read_text(encoding="utf-8"))
+    (kept / kept_run.RUN_FILE).write_text(json.dumps(dict(meta, run_code="0123456789ab")), encoding="utf-8")
+    assert kept_run.KeptRun(kept, scenario).load(1) == (None, "the kept run has another run_code")
+    assert kept_run.KeptRun(kept, tiny(12)).load(1) == (None, "the kept run has another scenario")
+    assert kept_run.KeptRun(tmp_path / "nothing", scenario).load(1) == (None, "")
     log = io.StringIO()
     record = RunCache(tmp_path, threads=1, stream=log).run(scenario)
-    assert "pouring again (the kept bed has another run_code" in log.getvalue()
-    assert "resumed_after_pour" not in record and not kept.exists()
+    assert "starting again (the kept run has another run_code" in log.getvalue() and "pouring ..." in log.getvalue()
+    assert "resumed" not in record and not kept.exists()

@@ -16,12 +16,16 @@ ones `vtap run` reports for the scenario (tests/test_headless_run.py compares th
   density (vtap_tapper.tap_report.volume_m3), the numbers of the TapReport from tap_report.report_numbers.
 
 A pour-only scenario (`tap.schedule: []`) stops after the pour: result.readings is empty, result.report None.
+
+A run can be kept part-way and go on later, bit for bit (vtap_validate.kept_run does, for runs of hours): pour() and
+run_taps() call checkpoint(...) after every batch of steps at which the experiment can be kept; a pour restored by
+Experiment.from_checkpoint goes on where it was, and run_taps(resume=TapsUnderWay) goes on with the program.
 """
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Any, Callable, Dict, List, Optional
+from typing import Any, Callable, Dict, List, Optional, Tuple
 
 import numpy as np
 
@@ -40,6 +44,35 @@ PROGRAM_ID = "headless"
 ProgressCallback = Callable[[int, int, float, float], None]
 # (sim time since the pour started [s], kinetic energy per grain [J], grain speed of the settle test [m/s])
 PourProgress = Callable[[float, float, float], None]
+
+
+@dataclass
+class TapsUnderWay:
+    """What run_taps needs, beside the experiment (whose plate queue holds the chunks already sent), to go on with a
+    program part-way through: the program's start time, the next chunk's index, the readings taken so far and the
+    (taps, volume) readings the program has decided on."""
+
+    t0_s: float
+    next_chunk_index: int
+    readings: List[Reading]
+    program_readings: List[Tuple[int, float]]
+
+    def to_json(self) -> Dict[str, Any]:
+        return {"t0_s": self.t0_s, "next_chunk_index": self.next_chunk_index,
+                "readings": [{"tap_index": r.tap_index, "t_s": r.t_s, "program_id": r.program_id,
+                              "state": r.state.to_json()} for r in self.readings],
+                "program_readings": [list(r) for r in self.program_readings]}
+
+    @classmethod
+    def from_json(cls, d: Dict[str, Any]) -> "TapsUnderWay":
+        readings = [Reading(tap_index=int(r["tap_index"]), t_s=float(r["t_s"]), program_id=r["program_id"],
+                            state=BedState.from_json(r["state"])) for r in d["readings"]]
+        return cls(t0_s=float(d["t0_s"]), next_chunk_index=int(d["next_chunk_index"]), readings=readings,
+                   program_readings=[(int(k), float(v)) for k, v in d["program_readings"]])
+
+
+# checkpoint(experiment, the tap program under way or None while pouring): called where the run can be kept
+Checkpoint = Callable[[Experiment, Optional[TapsUnderWay]], None]
 
 
 @dataclass
@@ -95,24 +128,28 @@ def clock_time_s(t_s: float) -> float:
     return int(round(t_s * 1e9)) * 1e-9
 
 
-def pour(exp: Experiment, progress: Optional[PourProgress] = None) -> PourFinished:
-    """Pour and settle the scenario's fill; the PourFinished event (settled or given up). progress is called after
-    every batch of steps with (sim time since the pour started [s], mean kinetic energy per grain [J], the grain
-    speed the settle test compares, the fastest's or settle.speed_quantile's [m/s]): Experiment.pour_progress."""
-    exp.start_pour()
+def pour(exp: Experiment, progress: Optional[PourProgress] = None,
+         checkpoint: Optional[Checkpoint] = None) -> PourFinished:
+    """Pour and settle the scenario's fill (or go on with the pour of a restored experiment still pouring); the
+    PourFinished event (settled or given up). progress is called after every batch of steps with (sim time since
+    the pour started [s], mean kinetic energy per grain [J], the grain speed the settle test compares, the fastest's
+    or settle.speed_quantile's [m/s]): Experiment.pour_progress; checkpoint(exp, None) after every batch of steps at
+    which the experiment can be kept (Experiment.checkpoint_ready)."""
+    if exp.mode != POURING:
+        exp.start_pour()
     while exp.mode == POURING:
         for ev in exp.advance(ADVANCE_STEPS).events:
             if isinstance(ev, PourFinished):
                 return ev
         if progress is not None:
             progress(*exp.pour_progress())
+        if checkpoint is not None and exp.checkpoint_ready:
+            checkpoint(exp, None)
     raise RuntimeError("the pour ended without a PourFinished event")
 
 
-def _run_chunks(exp: Experiment, chunks: List[PlateChunk], readings: Dict[int, Reading],
-                wanted: int, on_reading: Callable[[Reading], None]) -> None:
-    for c in chunks:
-        exp.plate.submit(c, exp.time_s)
+def _run_chunks(exp: Experiment, readings: Dict[int, Reading], wanted: int, on_reading: Callable[[Reading], None],
+                kept: Callable[[], None]) -> None:
     while wanted not in readings:
         result = exp.advance(ADVANCE_STEPS)
         for ev in result.events:
@@ -121,33 +158,48 @@ def _run_chunks(exp: Experiment, chunks: List[PlateChunk], readings: Dict[int, R
                 on_reading(ev)
         if result.steps == 0 and wanted not in readings:
             raise RuntimeError(f"the simulation stopped before the reading of tap {wanted} ({exp.plate.describe()})")
+        kept()
 
 
 def run_taps(exp: Experiment, program: Optional[TapProgram] = None, progress: Optional[ProgressCallback] = None,
-             command_horizon_s: float = COMMAND_HORIZON_S) -> tuple[List[Reading], Done, TapProgram]:
-    """Run the scenario's tap program (or `program`) on a poured bed, as the tapper node does."""
+             command_horizon_s: float = COMMAND_HORIZON_S, checkpoint: Optional[Checkpoint] = None,
+             resume: Optional[TapsUnderWay] = None) -> tuple[List[Reading], Done, TapProgram]:
+    """Run the scenario's tap program (or `program`) on a poured bed, as the tapper node does. checkpoint(exp,
+    TapsUnderWay) is called after every batch of steps; resume: go on with the program it describes (exp restored
+    from the checkpoint taken with it, `program` a fresh one: it is brought to the same point)."""
     s = exp.scenario
     profile = s.tap_profile()
     program = program or TapProgram.from_tap_section(s.tap)
-    t0 = clock_time_s(exp.time_s)
+    t0 = clock_time_s(exp.time_s) if resume is None else resume.t0_s
     per_chunk = taps_per_chunk(profile, command_horizon_s)
-    readings: Dict[int, Reading] = {}
-    index = 0
+    readings: Dict[int, Reading] = {} if resume is None else {r.tap_index: r for r in resume.readings}
+    index = 0 if resume is None else resume.next_chunk_index
 
     def on_reading(ev: Reading) -> None:
         if progress is not None:
             progress(ev.tap_index, planned, ev.state.apparent_density_kgpm3, ev.state.apparent_packing_fraction)
 
+    def kept() -> None:
+        if checkpoint is not None:
+            checkpoint(exp, TapsUnderWay(t0, index, [readings[k] for k in sorted(readings)],
+                                         list(program.readings)))
+
     step = program.next_step()
+    for taps, volume_m3 in resume.program_readings if resume is not None else ():
+        step = program.record_reading(taps, volume_m3)
+    sent = resume is not None  # a resumed step's chunks are in the restored plate queue
     while isinstance(step, RunTaps):
         planned = step.reading_at
-        chunks = []
-        for c in plan_step(profile, t0, step.reading_at - step.taps + 1, step.taps, per_chunk,
-                           s.tap.rest_before_reading_s, rests_before=len(program.readings)):
-            chunks.append(PlateChunk(PROGRAM_ID, index, c.t_s, c.z_m, c.vz_mps, c.horizon_s, c.reading_tap_index,
-                                     c.reading_t_s))
-            index += 1
-        _run_chunks(exp, chunks, readings, step.reading_at, on_reading)
+        if not sent:
+            for c in plan_step(profile, t0, step.reading_at - step.taps + 1, step.taps, per_chunk,
+                               s.tap.rest_before_reading_s, rests_before=len(program.readings)):
+                exp.plate.submit(PlateChunk(PROGRAM_ID, index, c.t_s, c.z_m, c.vz_mps, c.horizon_s,
+                                            c.reading_tap_index, c.reading_t_s), exp.time_s)
+                index += 1
+        elif readings:
+            on_reading(readings[max(readings)])  # the progress bar from where the kept run was
+        sent = False
+        _run_chunks(exp, readings, step.reading_at, on_reading, kept)
         state = readings[step.reading_at].state
         step = program.record_reading(step.reading_at, tap_report.volume_m3(state.total_mass_kg,
                                                                             state.apparent_density_kgpm3))

@@ -72,6 +72,13 @@ class BedState:
         """The volume a person reads on the graduated cylinder: pi R^2 x bed height."""
         return self.total_mass_kg / self.apparent_density_kgpm3 if self.apparent_density_kgpm3 > 0 else math.nan
 
+    def to_json(self) -> dict[str, Any]:
+        return {k: (v.tolist() if isinstance(v, np.ndarray) else v) for k, v in self.__dict__.items()}
+
+    @classmethod
+    def from_json(cls, d: dict[str, Any]) -> "BedState":
+        return cls(**{k: (np.asarray(v) if isinstance(v, list) else v) for k, v in d.items()})
+
 
 @dataclass(frozen=True)
 class Reading:
@@ -123,6 +130,17 @@ class _Pour:
     released_s: float = 0.0  # sim time the latest batch was placed (the settle test's min/max time count from it)
     fall_s: float = 0.0      # free-fall time over that batch's column and gap: the earliest the next one follows
 
+    def to_json(self) -> dict[str, Any]:
+        """JSON-ready; the fill is left out (a pour kept in a checkpoint is of the scenario's fill)."""
+        out = {k: v for k, v in self.__dict__.items() if k not in ("fill", "pending")}
+        out["pending"] = [b.tolist() for b in self.pending]
+        return out
+
+    @classmethod
+    def from_json(cls, d: dict[str, Any], fill: Fill) -> "_Pour":
+        values = {k: v for k, v in d.items() if k != "pending"}
+        return cls(**values, fill=fill, pending=[np.asarray(b, dtype=float) for b in d["pending"]])
+
 
 class Experiment:
     """One World and what is done to it. Not thread safe: the node serialises access with a lock."""
@@ -138,10 +156,14 @@ class Experiment:
         self._solid_volume_m3: float = 0.0
         self._mass_kg: float = 0.0
         self.step_wall_s: float = 0.0  # wall time spent inside World.step (the node reports its share of wall time)
+        self._added_since_step: bool = False  # grains added and not yet stepped (see checkpoint_ready)
 
     @classmethod
-    def from_checkpoint(cls, scenario: Scenario, path: str, threads: int = 0) -> "Experiment":
-        """An experiment whose world is restored from World.save(path) (a poured bed: mode READY)."""
+    def from_checkpoint(cls, scenario: Scenario, path: str, threads: int = 0,
+                        state: Optional[dict[str, Any]] = None) -> "Experiment":
+        """An experiment whose world is restored from World.save(path): with the state() saved beside it, the
+        experiment as it was (pouring, or tapping with the plate program's queue), stepping on bit for bit as the
+        saved one would; without, a poured bed (mode READY, no program)."""
         import vtap_engine
 
         exp = cls(scenario, threads=threads)
@@ -149,8 +171,35 @@ class Experiment:
         world.threads = int(threads)
         exp.world = world
         exp.mode = READY if world.n_particles else EMPTY
+        if state is not None:
+            exp.mode, exp.tap_index = state["mode"], int(state["tap_index"])
+            exp._pour = _Pour.from_json(state["pour"], scenario.fill) if state["pour"] is not None else None
+            exp.plate = PlateQueue.from_state(state["plate"])
         exp._cache_totals()
         return exp
+
+    @property
+    def checkpoint_ready(self) -> bool:
+        """False between placing a batch of a pour in batches and the next step. The engine's first step after
+        grains are added forgets the tangential springs of the grains' wall contacts (its per-grain index of them
+        is of the old grain count), while World.load rebuilds that index for the grains present and keeps them: a
+        world saved in between would not step on bit for bit as the unsaved one. (A pour in one column adds its
+        grains before any wall contact exists.)"""
+        return not self._added_since_step
+
+    def state(self) -> dict[str, Any]:
+        """What the world's checkpoint (World.save) does not hold, JSON-ready: the mode, the pour under way and the
+        plate program's queue (Experiment.from_checkpoint takes it back). ValueError when not checkpoint_ready, or
+        for a pour of another fill than the scenario's (the node's Pour action can pour one; a checkpoint keeps only
+        the scenario's)."""
+        p = self._pour
+        if not self.checkpoint_ready:
+            raise ValueError("grains were added since the last step: step once before keeping a checkpoint "
+                             "(Experiment.checkpoint_ready)")
+        if p is not None and p.fill != self.scenario.fill:
+            raise ValueError("a pour of another fill than the scenario's cannot be kept in a checkpoint")
+        return {"mode": self.mode, "tap_index": self.tap_index, "pour": p.to_json() if p else None,
+                "plate": self.plate.state()}
 
     # ---- state -------------------------------------------------------------------------------------------------
     @property
@@ -223,6 +272,7 @@ class Experiment:
         bottom_m = world_builder.next_batch_bottom_m(self.world, fill)
         plan = world_builder.plan_batch(self.scenario, fill, p.pending.pop(0), index, bottom_m)
         world_builder.add_fill(self.world, self.ids, plan)
+        self._added_since_step = True
         p.released_s = self.time_s
         p.fall_s = self._fall_time_s(plan, fill)
         p.quiet_since_s = None
@@ -246,6 +296,7 @@ class Experiment:
             start = time.perf_counter()
             self.world.step(int(n))
             self.step_wall_s += time.perf_counter() - start
+            self._added_since_step = False
 
     def advance(self, max_steps: int, until_s: Optional[float] = None) -> AdvanceResult:
         """Step at most max_steps (and not beyond the first step at or after until_s, if given); returns the steps

@@ -15,14 +15,15 @@ independent of message timing:
    container then holds at rest (the engine holds the last knot's position outside the knots).
 
 PlateQueue.submit() validates a chunk (FieldError naming the PlateTrajectory field) and queues it; the stepping
-loop asks install_due(), step_limit_s(), next_reading_s() and pop_reading(), and end_if_done().
+loop asks install_due(), step_limit_s(), next_reading_s(), pop_due_readings() and end_if_done(). state() /
+PlateQueue.from_state() carry the queue into a checkpoint (JSON-ready; floats round-trip exactly).
 """
 from __future__ import annotations
 
 import math
 from collections import deque
 from dataclasses import dataclass, field
-from typing import Deque, List, Optional, Tuple
+from typing import Any, Deque, Dict, List, Optional, Tuple
 
 import numpy as np
 
@@ -50,6 +51,20 @@ class PlateChunk:
     def has_knots(self) -> bool:
         return self.t_s.size > 0
 
+    def to_json(self) -> Dict[str, Any]:
+        return {"program_id": self.program_id, "chunk_index": self.chunk_index, "t_s": self.t_s.tolist(),
+                "z_m": self.z_m.tolist(), "vz_mps": self.vz_mps.tolist(), "horizon_s": self.horizon_s,
+                "reading_tap_index": list(self.reading_tap_index), "reading_t_s": list(self.reading_t_s),
+                "final": self.final}
+
+    @classmethod
+    def from_json(cls, d: Dict[str, Any]) -> "PlateChunk":
+        return cls(program_id=d["program_id"], chunk_index=int(d["chunk_index"]),
+                   t_s=np.asarray(d["t_s"], dtype=float), z_m=np.asarray(d["z_m"], dtype=float),
+                   vz_mps=np.asarray(d["vz_mps"], dtype=float), horizon_s=float(d["horizon_s"]),
+                   reading_tap_index=tuple(int(k) for k in d["reading_tap_index"]),
+                   reading_t_s=tuple(float(t) for t in d["reading_t_s"]), final=bool(d["final"]))
+
 
 @dataclass
 class _Program:
@@ -61,6 +76,20 @@ class _Program:
     readings: Deque[Tuple[float, int]] = field(default_factory=deque)
     last_reading_tap: int = -1
     final: bool = False
+
+    def to_json(self) -> Dict[str, Any]:
+        return {"program_id": self.program_id, "received": self.received, "last_horizon_s": self.last_horizon_s,
+                "installed_horizon_s": self.installed_horizon_s, "pending": [c.to_json() for c in self.pending],
+                "readings": [list(r) for r in self.readings], "last_reading_tap": self.last_reading_tap,
+                "final": self.final}
+
+    @classmethod
+    def from_json(cls, d: Dict[str, Any]) -> "_Program":
+        return cls(program_id=d["program_id"], received=int(d["received"]), last_horizon_s=d["last_horizon_s"],
+                   installed_horizon_s=d["installed_horizon_s"],
+                   pending=deque(PlateChunk.from_json(c) for c in d["pending"]),
+                   readings=deque((float(t), int(k)) for t, k in d["readings"]),
+                   last_reading_tap=int(d["last_reading_tap"]), final=bool(d["final"]))
 
 
 def _check_chunk_fields(c: PlateChunk) -> None:
@@ -111,6 +140,17 @@ class PlateQueue:
 
     def __init__(self) -> None:
         self._program: Optional[_Program] = None
+
+    def state(self) -> Optional[Dict[str, Any]]:
+        """The queue as JSON-ready data (None when idle): the program's pending chunks, readings and horizons."""
+        return self._program.to_json() if self._program else None
+
+    @classmethod
+    def from_state(cls, state: Optional[Dict[str, Any]]) -> "PlateQueue":
+        """The queue state() described (the chunks it had accepted are not checked again)."""
+        q = cls()
+        q._program = _Program.from_json(state) if state is not None else None
+        return q
 
     # ---- state ------------------------------------------------------------------------------------------------
     @property

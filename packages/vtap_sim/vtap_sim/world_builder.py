@@ -125,6 +125,11 @@ def plan_fill(scenario: Scenario, fill: Optional[Fill] = None, psd: Optional[Psd
     return plan_batch(scenario, fill, batches[0], 0, float(fill.column.z_bottom_m))
 
 
+def _amount(fill: Fill) -> Tuple[str, Any]:
+    """The field that says how much to pour, and its value: what an error about the fill's size names."""
+    return ("fill.count", fill.count) if fill.count is not None else ("fill.mass_kg", fill.mass_kg)
+
+
 def sample_batches(scenario: Scenario, fill: Optional[Fill] = None, psd: Optional[Psd] = None) -> list[np.ndarray]:
     """The fill's grain radii (m) as sampled, split in their sampled order into fill.stages.count batches of
     (nearly) equal counts; one batch holding them all for a pour from one column."""
@@ -132,8 +137,7 @@ def sample_batches(scenario: Scenario, fill: Optional[Fill] = None, psd: Optiona
     diameters, _ = sample_fill(scenario, fill, psd)
     radii = 0.5 * np.asarray(diameters, dtype=np.float64)
     if 0 < radii.size < fill.stages.count:
-        amount_field, amount = ("fill.count", fill.count) if fill.count is not None else ("fill.mass_kg", fill.mass_kg)
-        raise FieldError(amount_field, amount, f"enough for at least fill.stages.count = {fill.stages.count} grains",
+        raise FieldError(*_amount(fill), f"enough for at least fill.stages.count = {fill.stages.count} grains",
                          f"{radii.size} sampled")
     return [np.ascontiguousarray(b) for b in np.array_split(radii, fill.stages.count)]
 
@@ -144,7 +148,7 @@ def plan_batch(scenario: Scenario, fill: Fill, radii_m: np.ndarray, index: int, 
     of a pour from one column."""
     ve = _engine()
     seed = int(scenario.seed + fill.seed_offset)  # the sampling's seed, mixed for the placement below
-    amount_field, amount = ("fill.count", fill.count) if fill.count is not None else ("fill.mass_kg", fill.mass_kg)
+    amount_field, amount = _amount(fill)
     radii = np.asarray(radii_m, dtype=np.float64)
     if radii.size == 0:
         raise FieldError(amount_field, amount, "enough for at least one grain")

@@ -6,8 +6,9 @@ the engine version, so a second `vtap validate` (or the docs) reuses it and any 
 again. The Python code that made it is recorded beside the key (vtap_validate.provenance.run_code_version).
 Several checks share runs (the USP curves serve the compaction, intensity and flowability checks).
 
-A run keeps its settled bed in poured/ until its record is stored, so a run stopped during its taps (hours at
-full size) taps that bed when it is asked for again instead of pouring again (vtap_validate.poured_bed).
+A run is kept in kept/ while it goes, until its record is stored (vtap_validate.kept_run: every ten minutes of wall
+time and at the end of the pour), so a run stopped at any point (a full-size case takes hours) goes on from its last
+kept point when it is asked for again, bit for bit, instead of starting again.
 
 A check that needs several runs at once (an ensemble of seeds) asks run_many: with jobs > 1 the missing runs go to
 that many worker processes side by side, sharing the cores of one run (threads) between them. Small beds use two
@@ -26,6 +27,7 @@ from typing import Any, Dict, List, Mapping, Optional, Sequence, TextIO
 import vtap_scenario
 from vtap_scenario import Scenario
 from vtap_sim import side_by_side
+from vtap_validate.kept_run import KEEP_EVERY_S
 from vtap_validate.provenance import engine_version, run_code_version
 from vtap_validate.run_record import run_guarded, run_in_worker
 
@@ -61,10 +63,11 @@ class RunCache:
     engine version, wall time, the largest overlap of the settled bed, and at the end the interior's bond order
     (end_structure: vtap_validate.structure.interior_order) and the radial packing profile (end_radial_packing:
     vtap_validate.radial.radial_packing)). A run the engine stops (BlowUpError, a
-    RuntimeError) gives a record with "error" (cached too: the same scenario fails the same way)."""
+    RuntimeError) gives a record with "error" (cached too: the same scenario fails the same way). keep_every_s:
+    wall time between a run's kept points."""
 
     def __init__(self, directory: pathlib.Path, stream: Optional[TextIO] = None, threads: int = 1,
-                 reuse: bool = True, jobs: int = 1) -> None:
+                 reuse: bool = True, jobs: int = 1, keep_every_s: float = KEEP_EVERY_S) -> None:
         if int(jobs) < 1:
             raise ValueError(f"jobs = {jobs!r}: allowed >= 1 (runs side by side in run_many)")
         self.directory = pathlib.Path(directory)
@@ -72,15 +75,16 @@ class RunCache:
         self.threads = int(threads)
         self.reuse = reuse
         self.jobs = int(jobs)
+        self.keep_every_s = float(keep_every_s)
         self._memory: Dict[str, Dict[str, Any]] = {}
 
     def path_for(self, scenario: Scenario) -> pathlib.Path:
         return self.directory / f"{scenario.name}-{run_key(scenario)}.json"
 
-    def poured_dir_for(self, scenario: Scenario) -> pathlib.Path:
-        """Where a run keeps its settled bed until its record is stored (vtap_validate.poured_bed): a run stopped
-        during its taps resumes from there."""
-        return self.directory / "poured" / f"{scenario.name}-{run_key(scenario)}"
+    def kept_dir_for(self, scenario: Scenario) -> pathlib.Path:
+        """Where a run is kept while it goes, until its record is stored (vtap_validate.kept_run): a run stopped
+        at any point goes on from there."""
+        return self.directory / "kept" / f"{scenario.name}-{run_key(scenario)}"
 
     def cached(self, scenario: Scenario, require: Sequence[str] = ()) -> Optional[Dict[str, Any]]:
         """The stored record, unless there is none or it lacks a key of `require` (a record older than the figure)."""
@@ -102,7 +106,8 @@ class RunCache:
             print(f"vtap validate: {scenario.name}: reusing {self.path_for(scenario)}{other}", file=self.stream,
                   flush=True)
             return record
-        return self._store(scenario, run_guarded(scenario, self.threads, self.stream, self.poured_dir_for(scenario)))
+        return self._store(scenario, run_guarded(scenario, self.threads, self.stream, self.kept_dir_for(scenario),
+                                                 self.keep_every_s))
 
     @property
     def worker_threads(self) -> int:
@@ -118,7 +123,7 @@ class RunCache:
             workers = min(self.jobs, len(missing))
             print(f"vtap validate: {len(missing)} runs, {workers} side by side ({self.worker_threads} thread(s) "
                   f"each)", file=self.stream, flush=True)
-            calls = [(s, self.worker_threads, self.poured_dir_for(s)) for s in missing]
+            calls = [(s, self.worker_threads, self.kept_dir_for(s), self.keep_every_s) for s in missing]
             # each stored as it finishes: a suite stopped later keeps the finished ones
             for k, (index, result) in enumerate(side_by_side.as_completed(run_in_worker, calls, workers), start=1):
                 s = missing[index]
@@ -134,7 +139,7 @@ class RunCache:
         partial.write_text(json.dumps(record, indent=1) + "\n", encoding="utf-8")
         partial.replace(path)
         self._memory[path.name] = record
-        shutil.rmtree(self.poured_dir_for(scenario), ignore_errors=True)  # the record holds what the bed was kept for
+        shutil.rmtree(self.kept_dir_for(scenario), ignore_errors=True)  # the record holds what the run was kept for
         return record
 
 

@@ -11,6 +11,8 @@ import time
 from typing import Any, Callable, Dict, Optional, TextIO, Tuple
 
 from vtap_scenario import Scenario
+from vtap_validate import kept_run
+from vtap_validate.kept_run import KEEP_EVERY_S, KeptRun, Resumed
 from vtap_validate.provenance import engine_version, run_code_version
 
 
@@ -79,20 +81,22 @@ class _LineStream:
         return False
 
 
-def run_in_worker(scenario: Scenario, threads: int, poured_dir: Optional[pathlib.Path] = None) -> Dict[str, Any]:
-    return run_guarded(scenario, threads, _LineStream(), poured_dir)
+def run_in_worker(scenario: Scenario, threads: int, kept_dir: Optional[pathlib.Path] = None,
+                  keep_every_s: float = KEEP_EVERY_S) -> Dict[str, Any]:
+    return run_guarded(scenario, threads, _LineStream(), kept_dir, keep_every_s)
 
 
-def run_guarded(scenario: Scenario, threads: int, stream: TextIO,
-                poured_dir: Optional[pathlib.Path] = None) -> Dict[str, Any]:
-    """The run's record; a run the engine stops gives a record with "error". With poured_dir the settled bed is kept
-    there (vtap_validate.poured_bed), and a bed kept there by an earlier run of the same scenario and code that was
-    stopped before its record was stored is tapped instead of pouring again."""
+def run_guarded(scenario: Scenario, threads: int, stream: TextIO, kept_dir: Optional[pathlib.Path] = None,
+                keep_every_s: float = KEEP_EVERY_S) -> Dict[str, Any]:
+    """The run's record; a run the engine stops gives a record with "error". With kept_dir the run is kept there
+    while it goes (vtap_validate.kept_run: every keep_every_s seconds of wall time and at the end of the pour), and
+    a run kept there by an earlier go of the same scenario and code that was stopped before its record was stored
+    goes on from its last kept point instead of starting again."""
     import vtap_engine
 
     started = time.monotonic()
     try:
-        return _run(scenario, threads, stream, poured_dir)
+        return _run(scenario, threads, stream, kept_dir, keep_every_s)
     except (vtap_engine.BlowUpError, RuntimeError) as exc:  # the engine refused to go on: a finding, kept
         record = {"scenario": scenario.name, "error": f"{type(exc).__name__}: {exc}",
                   "engine_version": engine_version(), "run_code": run_code_version(),
@@ -102,35 +106,49 @@ def run_guarded(scenario: Scenario, threads: int, stream: TextIO,
         return record
 
 
-def _pour(scenario: Scenario, threads: int, stream: TextIO,
-          poured_dir: Optional[pathlib.Path]) -> Tuple[Any, Any, Dict[str, float], bool]:
-    """(experiment on the settled bed, PourFinished, figures right after the pour, resumed from a kept bed?)."""
+def _resume(scenario: Scenario, threads: int, stream: TextIO, keeper: Optional[KeptRun]) -> Optional[Resumed]:
+    """The run kept by an earlier go, if there is one to go on with (a status line either way)."""
+    if keeper is None:
+        return None
+    resumed, why_not = keeper.load(threads)
+    if resumed is None:
+        if why_not:
+            print(f"vtap validate: {scenario.name}: starting again ({why_not}, {keeper.directory})", file=stream,
+                  flush=True)
+        return None
+    where = (f"pouring, {resumed.exp.time_s:.4g} s of sim time" if resumed.phase == kept_run.POURING
+             else "the poured bed" if resumed.taps is None
+             else f"tapping, after tap {max(r.tap_index for r in resumed.taps.readings)}"
+             if resumed.taps.readings else "tapping")
+    print(f"vtap validate: {scenario.name}: going on with the run kept in {keeper.directory} ({where}; "
+          f"{resumed.wall_time_s:.0f} s of wall time spent)", file=stream, flush=True)
+    return resumed
+
+
+def _pour(scenario: Scenario, threads: int, stream: TextIO, keeper: Optional[KeptRun],
+          resumed: Optional[Resumed]) -> Tuple[Any, Any, Dict[str, float]]:
+    """(experiment on the settled bed, PourFinished, figures right after the pour)."""
     from vtap_bringup.headless_run import pour
     from vtap_sim.experiment import Experiment
 
-    from vtap_validate import poured_bed
-
     started = time.monotonic()
-    if poured_dir is not None:
-        kept, why_not = poured_bed.load(poured_dir, scenario, threads)
-        if kept is not None:
-            print(f"vtap validate: {scenario.name}: tapping the poured bed kept in {poured_dir}", file=stream,
-                  flush=True)
-            return (*kept, True)
-        if why_not != "no poured bed kept":
-            print(f"vtap validate: {scenario.name}: pouring again ({why_not}, {poured_dir})", file=stream,
-                  flush=True)
-    exp = Experiment(scenario, threads=threads)
-    print(f"vtap validate: {scenario.name}: pouring ...", file=stream, flush=True)
-    poured = pour(exp, progress=PourStatus(scenario, stream, batches=exp.pour_batches))
+    if resumed is not None and resumed.phase == kept_run.TAPPING:
+        return resumed.exp, resumed.poured, resumed.figures
+    exp = resumed.exp if resumed is not None else Experiment(scenario, threads=threads)
+    if resumed is None:
+        print(f"vtap validate: {scenario.name}: pouring ...", file=stream, flush=True)
+    poured = pour(exp, progress=PourStatus(scenario, stream, batches=exp.pour_batches),
+                  checkpoint=keeper.pouring if keeper is not None else None)
     figures = {"max_overlap_ratio_poured": float(exp.diagnostics().get("max_overlap_ratio", float("nan"))),
-               "core_packing_fraction": core_packing_fraction(exp), "pour_wall_time_s": time.monotonic() - started}
-    if poured_dir is not None and not scenario.pour_only:
-        poured_bed.save(poured_dir, scenario, exp, poured, figures)
-    return exp, poured, figures, False
+               "core_packing_fraction": core_packing_fraction(exp),
+               "pour_wall_time_s": keeper.wall_time_s() if keeper is not None else time.monotonic() - started}
+    if keeper is not None and not scenario.pour_only:
+        keeper.poured(exp, poured, figures)
+    return exp, poured, figures
 
 
-def _run(scenario: Scenario, threads: int, stream: TextIO, poured_dir: Optional[pathlib.Path] = None) -> Dict[str, Any]:
+def _run(scenario: Scenario, threads: int, stream: TextIO, kept_dir: Optional[pathlib.Path] = None,
+         keep_every_s: float = KEEP_EVERY_S) -> Dict[str, Any]:
     from vtap_bringup.headless_run import run_taps, summarise
     from vtap_bringup.progress import TapProgress
 
@@ -138,7 +156,9 @@ def _run(scenario: Scenario, threads: int, stream: TextIO, poured_dir: Optional[
     from vtap_validate.structure import interior_order
 
     started = time.monotonic()
-    exp, poured, figures, resumed = _pour(scenario, threads, stream, poured_dir)
+    keeper = KeptRun(kept_dir, scenario, keep_every_s) if kept_dir is not None else None
+    resumed = _resume(scenario, threads, stream, keeper)
+    exp, poured, figures = _pour(scenario, threads, stream, keeper, resumed)
     print(f"vtap validate: {scenario.name}: {poured.message}; {poured.state.particle_count} grains, "
           f"apparent packing {poured.state.apparent_packing_fraction:.4f} "
           f"({figures['pour_wall_time_s']:.0f} s)", file=stream, flush=True)
@@ -147,15 +167,17 @@ def _run(scenario: Scenario, threads: int, stream: TextIO, poured_dir: Optional[
         # the scenario's name on every line: runs side by side (run_many) share one stream
         with TapProgress(int(scenario.tap.schedule[-1]), stream=stream,
                          prefix=f"vtap validate: {scenario.name}") as progress:
-            taps = run_taps(exp, progress=progress.update)
+            taps = run_taps(exp, progress=progress.update,
+                            checkpoint=keeper.tapping(poured, figures) if keeper is not None else None,
+                            resume=resumed.taps if resumed is not None else None)
     result = summarise(scenario, poured, taps)
     record = result.to_dict()
     record["engine_version"] = engine_version()
     record["run_code"] = run_code_version()
-    # a resumed run's wall time: the kept pour's and this run's taps
-    record["wall_time_s"] = time.monotonic() - started + (figures["pour_wall_time_s"] if resumed else 0.0)
-    if resumed:
-        record["resumed_after_pour"] = True
+    # a resumed run's wall time: that of all its goes
+    record["wall_time_s"] = keeper.wall_time_s() if keeper is not None else time.monotonic() - started
+    if keeper is not None and keeper.resumed:
+        record["resumed"] = keeper.resumed
     record["pour"]["core_packing_fraction"] = figures["core_packing_fraction"]
     record["max_overlap_ratio_poured"] = figures["max_overlap_ratio_poured"]
     record["max_overlap_ratio_end"] = float(exp.diagnostics().get("max_overlap_ratio", float("nan")))
