@@ -106,3 +106,41 @@ def test_a_kept_run_of_another_scenario_or_code_starts_again(tmp_path, monkeypat
     record = RunCache(tmp_path, threads=1, stream=log).run(scenario)
     assert "starting again (the kept run has another run_code" in log.getvalue() and "pouring ..." in log.getvalue()
     assert "resumed" not in record and not kept.exists()
+
+
+def test_vtap_validate_run_makes_a_record_and_a_killed_run_goes_on_from_its_poured_bed(tmp_path):
+    # the real command in its own process, killed (as at the end of a session) once its poured bed is kept
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    vtap = pathlib.Path(sys.prefix) / "bin" / "vtap"
+    scenario = tiny(13)
+    path = tmp_path / "tiny_resume.yaml"
+    path.write_text(scenario.to_yaml(), encoding="utf-8")
+    command = [str(vtap), "validate", "--run", str(path), "--cache", str(tmp_path / "cache")]
+    cache = RunCache(tmp_path / "cache")
+    kept = cache.kept_dir_for(scenario) / kept_run.RUN_FILE
+    first = subprocess.Popen(command, cwd=REPO, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                             start_new_session=True)
+    deadline = time.monotonic() + 300
+    while not kept.is_file() and first.poll() is None and time.monotonic() < deadline:
+        time.sleep(0.05)
+    os.killpg(first.pid, signal.SIGKILL)
+    first.communicate()
+    assert kept.is_file() and not cache.path_for(scenario).exists()
+
+    done = subprocess.run(command, cwd=REPO, capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr
+    assert "going on with the run kept in" in done.stderr and "(the poured bed; " in done.stderr
+    assert "tiny_resume: 120 grains, poured bulk packing 0." in done.stdout and "after 4 taps" in done.stdout
+    record = json.loads(cache.path_for(scenario).read_text(encoding="utf-8"))
+    assert record["resumed"][0]["phase"] == "tapping" and not kept.parent.exists()
+    again = subprocess.run(command, cwd=REPO, capture_output=True, text=True, timeout=120)
+    assert again.returncode == 0 and "reusing" in again.stderr
+
+    bad = subprocess.run([str(vtap), "validate", "--run", str(tmp_path / "nope.yaml")], cwd=REPO,
+                         capture_output=True, text=True, timeout=60)
+    assert bad.returncode == 2 and "--run" in bad.stderr and "nope.yaml" in bad.stderr
