@@ -14,12 +14,17 @@
 # 0.14 s in (measured 2026-12-23). vtap validate records the largest overlap of the settled bed (1.0-2.4 % in the
 # scaled runs, docs/validation.md).
 #
-# What to expect: not run here yet. An estimate from case 4's measured 1180 s (10k grains of 4 mm, one thread): 9x
-# the grains and a 2.5x smaller time step (the smallest radius 0.8 mm against 1.98 mm) make ~7 h on one thread. The
-# blow-up guard may stop it: a 2.4 mm grain landing at 2 m/s on a 1.6 mm one held by the bed overlaps it by ~33 % of
-# its radius at 5e6 Pa (Hertz; case 2, with 6 mm on 2 mm grains, stopped at 35 %). vtap validate --full runs it;
-# --quick uses table3_1_case1_scaled. The paper reports 64.02 %; our figure is the bulk packing fraction after the
-# last tap (away from the wall, floor and surface), compared in docs/validation.md.
+# The pour, in 3 batches (fill.stages, as case 2): from one column (~0.2 m tall) a 2.4 mm grain landing at 2 m/s on a
+# 1.6 mm one held by the bed would overlap it by ~33 % of its radius at 5e6 Pa (Hertz), next to the 35 % guard (case
+# 2, with 6 mm on 2 mm grains from a 0.73 m column, stopped at 35.3 %). Batches of 30000 grains, each in a column of
+# its own (~0.07 m) placed 5 mm above the bed once the one before has landed (at most 0.25 s after it), land at
+# ~1.2 m/s: ~22 % by the same estimate. The paper does not describe its pour.
+# What to expect: many hours here. From case 2's measured rate (34k grains of 2-6 mm: ~7 min per 0.25 s of sim time
+# on two threads) scaled by the grains (2.65x) and the time step (the smallest radius 0.8 mm against 1 mm): ~23 min
+# per 0.25 s, ~1.2 h for the pour and ~7 h for the 4.5 s of taps and rests. A run is kept every ten minutes, so
+# `vtap validate --run scenarios/table3_1_case1.yaml --threads 2` makes it over several sittings. vtap validate --full
+# runs it; --quick uses table3_1_case1_scaled. The paper reports 64.02 %; our figure is the bulk packing fraction
+# after the last tap (away from the wall, floor and surface), compared in docs/validation.md.
 name: table3_1_case1
 description: >-
   Table 3-1 case 1 (full size): 2 +/- 0.4 mm spheres (uniform 1.6-2.4 mm) in a 100 mm cylinder, about 90k grains, tapped; paper: 64.02 %.
@@ -42,6 +47,9 @@ psd:
 fill:
   material: glass_soft
   count: 90000
+  stages:              # poured in batches, each dropped onto the bed from a short height (see the header)
+    count: 3
+    max_interval_s: 0.25
   settle:
     kinetic_energy_per_grain_j: 1.0e-9
     min_time_s: 0.1
