@@ -349,3 +349,32 @@ def test_rekey_series_moves_a_validation_run_written_before_the_new_fields(tmp_p
     assert moved == [(old_run, new_run)]
     assert (new_run / "scenario.yaml").read_text() == point.to_yaml() and (new_run / "summary.yaml").is_file()
     assert not old_run.parent.parent.exists() and (wrong / "scenario.yaml").is_file()
+
+
+def test_carry_series_moves_the_runs_of_another_engine_once_one_gives_the_same_summary(tmp_path):
+    # vtap_hourglass.validation.carry_series on a stand-in scenario directory: the series' runs, kept under another
+    # engine build's key, move to this build's once the quickest, run again, gave the same summary.
+    from vtap_hourglass.series import run_series
+    from vtap_hourglass.validation import CARRIED_FILE, SERIES, carry_series, series_directory
+
+    small = tiny(**{"count: 300": "count: 120", "duration_s: 1.0": "duration_s: 0.06"})
+    scenarios = tmp_path / "scenarios" / "hourglass"
+    scenarios.mkdir(parents=True)
+    names = sorted({name for mode in SERIES.values() for name, _ in mode.values()})
+    for name in names:
+        (scenarios / f"{name}.yaml").write_text(small.replace("name: tiny_hourglass", f"name: {name}"))
+    name = names[0]
+    s = load_hourglass(scenarios / f"{name}.yaml")
+    old = series_directory(tmp_path / "cache", name, s, "0.0.0+old")
+    run_series(s, seeds=1, out_dir=old, threads=1)
+    summary = (old / name / "seed_2" / "summary.yaml").read_text()
+    (old / name / "seed_2" / "summary.yaml").write_text(summary.replace("grains: 120", "grains: 121"))
+    with pytest.raises(RuntimeError, match="its summary differs: nothing carried"):
+        carry_series(tmp_path / "cache", tmp_path / "scenarios", "0.0.0+old", "test")
+    assert old.is_dir() and not series_directory(tmp_path / "cache", name, s).exists()
+    (old / name / "seed_2" / "summary.yaml").write_text(summary)
+    out = carry_series(tmp_path / "cache", tmp_path / "scenarios", "0.0.0+old", "the change touches only X")
+    new = series_directory(tmp_path / "cache", name, s)
+    assert out["verified"] == [str((old / name / "seed_2").relative_to(tmp_path / "cache"))]
+    assert not old.exists() and (new / name / "seed_2" / "summary.yaml").read_text() == summary
+    assert yaml.safe_load((new / CARRIED_FILE).read_text())["because"] == "the change touches only X"

@@ -693,3 +693,42 @@ def test_rekey_moves_the_records_a_defaulted_new_field_left_under_old_keys(tmp_p
     record = RunCache(tmp_path).cached(s)
     assert record is not None and record["scenario_yaml"] == s.to_yaml() and record["wall_time_s"] == 1.0
     assert (tmp_path / "tiny-0000000000000000.json").is_file() and rekey(tmp_path) == []
+
+
+def test_carry_to_this_engine_moves_the_unaffected_records_once_some_give_the_same_bits_again(tmp_path):
+    # An engine change that provably leaves some runs alone: their records move to this build's keys once the
+    # quickest of them, run again, gave every figure bit for bit; the others (and all, if one differs) stay.
+    import io
+    import json
+
+    from vtap_validate.run_cache import RunCache, carry_to_this_engine, variant
+
+    base = vtap_scenario.load_file(REPO / "scenarios" / "tiny.yaml")
+    one, staged = variant(base, "tiny_one", {"seed": 21}), variant(base, "tiny_staged", {"fill.stages.count": 2})
+    made = RunCache(tmp_path / "made", stream=io.StringIO()).run(one)
+    old = {"engine_version": "0.0.0+old"}
+    cache = tmp_path / "cache"
+    cache.mkdir()
+    (cache / "tiny_one-00000000000000aa.json").write_text(json.dumps(dict(made, **old)))
+    (cache / "tiny_staged-00000000000000bb.json").write_text(json.dumps(
+        {"scenario": "tiny_staged", "scenario_yaml": staged.to_yaml(), "wall_time_s": 1.0, **old}))
+
+    def one_column(s):
+        return s.fill.stages.count == 1
+
+    wrong = dict(made, **old, pour=dict(made["pour"], bulk_packing_fraction=0.5))  # not what this engine gives
+    (cache / "tiny_one-00000000000000aa.json").write_text(json.dumps(wrong))
+    with pytest.raises(RuntimeError, match="its figures differ: nothing carried"):
+        carry_to_this_engine(cache, "0.0.0+old", one_column, "test", verify=1, stream=io.StringIO())
+    assert RunCache(cache).cached(one) is None and len(list(cache.glob("*.json"))) == 2
+
+    (cache / "tiny_one-00000000000000aa.json").write_text(json.dumps(dict(made, **old)))
+    out = carry_to_this_engine(cache, "0.0.0+old", one_column, "the change touches only X", verify=1,
+                               stream=io.StringIO())
+    assert out == {"carried": ["tiny_one-00000000000000aa.json"], "verified": ["tiny_one-00000000000000aa.json"],
+                   "left": ["tiny_staged-00000000000000bb.json"]}
+    carried = RunCache(cache).cached(one)
+    assert carried["engine_carried"] == {"from_engine": "0.0.0+old", "because": "the change touches only X",
+                                         "verified_by": ["tiny_one-00000000000000aa.json"]}
+    assert carried["pour"] == made["pour"] and RunCache(cache).cached(staged) is None
+    assert not (cache / "tiny_one-00000000000000aa.json").exists()

@@ -110,6 +110,7 @@ std::size_t World::add_sphere(const Vec3& position_m, double radius_m, int mater
         bad("n_particles", std::to_string(particles_.size()), "< 2^32 - 1");
     const std::size_t index = particles_.add(position_m, velocity_mps, angular_velocity_radps, radius_m,
                                              materials_[material].density_kgpm3, material, species);
+    index_added_grains(index);
     invalidate_contacts();
     return index;
 }
@@ -134,8 +135,16 @@ std::size_t World::add_spheres(const double* xyz, const double* radii, std::size
         const Vec3 v = velocities ? Vec3(velocities[3 * k], velocities[3 * k + 1], velocities[3 * k + 2]) : Vec3::Zero();
         particles_.add(p, v, Vec3::Zero(), radii[k], materials_[material].density_kgpm3, material, species);
     }
+    index_added_grains(first);
     invalidate_contacts();
     return first;
+}
+
+void World::index_added_grains(std::size_t first) {
+    // The grains from `first` on have no wall contacts yet; the per-grain index of the last evaluation's wall
+    // records must cover them, or the next evaluation finds it stale and drops the tangential springs of every
+    // grain's wall contacts (a checkpoint, whose loader rebuilds the index, would keep them).
+    if (wall_start_.size() == first + 1) wall_start_.resize(particles_.size() + 1, wall_start_.back());
 }
 
 int World::attach_wall(std::unique_ptr<Wall> wall, WallSpec spec, int material) {

@@ -209,6 +209,7 @@ private:
     void build_wall_candidates();    // per grain, the walls it can touch before the next rebuild
     void rebuild_pair_table();
     void invalidate_contacts();
+    void index_added_grains(std::size_t first);  // grains first.. were just added: extend the wall-record index
     void check_ready_to_step() const;
     void validate_material_id(int material, const char* field) const;
     double min_radius_m() const;

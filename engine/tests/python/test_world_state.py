@@ -116,6 +116,31 @@ def test_checkpoint_continuation_is_bit_identical(tmp_path):
     assert w._draw_seed() == loaded._draw_seed()
 
 
+def test_grains_added_to_a_bed_leave_the_wall_springs_of_the_grains_present(tmp_path):
+    # A grain added far above the bed touches nothing for these steps, so the grains present must move exactly as
+    # without it: their wall contacts keep their tangential springs (a pour in batches adds grains onto a bed that
+    # rests on the walls). Adding grains makes the next step evaluate the forces of the current state again, as a
+    # new trajectory does: the bed without the grain gets its trajectory again at the same step. A checkpoint taken
+    # right after the addition steps on bit for bit too.
+    w = dense_lattice_world()
+    w.step(200)
+    path = tmp_path / "bed.vtap"
+    w.save(str(path))
+    without = ve.World.load(str(path))
+    n = w.n_particles
+    assert any(np.any(w.wall_contacts()["particle"] == i) for i in range(n))  # the bed rests on its walls
+    w.add_spheres(np.array([[0.0, 0.0, 0.09]]), np.array([R]), material=0)
+    w.save(str(tmp_path / "added.vtap"))
+    added_then_loaded = ve.World.load(str(tmp_path / "added.vtap"))
+    without.set_container_trajectory([0.0, 0.002, 0.004], [0.0, 0.0003, 0.0], [0.0, 0.0, -0.1])  # dense_lattice_world's
+    w.step(100)
+    without.step(100)
+    for name in ("positions", "velocities", "angular_velocities"):
+        assert np.array_equal(getattr(w, name)[:n], getattr(without, name)), name
+    added_then_loaded.step(100)
+    assert_identical(state(w), state(added_then_loaded))
+
+
 def test_checkpoint_rejects_other_versions_and_garbage(tmp_path):
     w = dense_lattice_world(n_side=3)
     path = tmp_path / "w.vtap"

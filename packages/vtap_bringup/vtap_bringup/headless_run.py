@@ -18,7 +18,7 @@ ones `vtap run` reports for the scenario (tests/test_headless_run.py compares th
 A pour-only scenario (`tap.schedule: []`) stops after the pour: result.readings is empty, result.report None.
 
 A run can be kept part-way and go on later, bit for bit (vtap_validate.kept_run does, for runs of hours): pour() and
-run_taps() call checkpoint(...) after every batch of steps at which the experiment can be kept; a pour restored by
+run_taps() call checkpoint(...) after every batch of steps; a pour restored by
 Experiment.from_checkpoint goes on where it was, and run_taps(resume=TapsUnderWay) goes on with the program.
 """
 from __future__ import annotations
@@ -133,8 +133,7 @@ def pour(exp: Experiment, progress: Optional[PourProgress] = None,
     """Pour and settle the scenario's fill (or go on with the pour of a restored experiment still pouring); the
     PourFinished event (settled or given up). progress is called after every batch of steps with (sim time since
     the pour started [s], mean kinetic energy per grain [J], the grain speed the settle test compares, the fastest's
-    or settle.speed_quantile's [m/s]): Experiment.pour_progress; checkpoint(exp, None) after every batch of steps at
-    which the experiment can be kept (Experiment.checkpoint_ready)."""
+    or settle.speed_quantile's [m/s]): Experiment.pour_progress; checkpoint(exp, None) after every batch of steps."""
     if exp.mode != POURING:
         exp.start_pour()
     while exp.mode == POURING:
@@ -143,7 +142,7 @@ def pour(exp: Experiment, progress: Optional[PourProgress] = None,
                 return ev
         if progress is not None:
             progress(*exp.pour_progress())
-        if checkpoint is not None and exp.checkpoint_ready:
+        if checkpoint is not None:
             checkpoint(exp, None)
     raise RuntimeError("the pour ended without a PourFinished event")
 

@@ -29,11 +29,12 @@ SERIES = {QUICK: {"sweep": ("orifice_sweep", 1), "clogging": ("clogging", 8)},
           FULL: {"sweep": ("orifice_sweep_full", 1), "clogging": ("clogging", 20)}}
 
 
-def series_directory(cache_directory: Path, name: str, scenario) -> Path:
-    """Where a series' runs are kept: keyed by the scenario's normal form and the engine version, so a changed
-    scenario file does not reuse the old file's runs; a run's seed is its own subdirectory, so series of more seeds
-    reuse the runs of fewer (run_series' resume checks each run's scenario before reusing it)."""
-    text = f"{scenario.to_yaml()}\nengine {engine_version()}"
+def series_directory(cache_directory: Path, name: str, scenario, engine: str = "") -> Path:
+    """Where a series' runs are kept: keyed by the scenario's normal form and the engine version (this build's
+    unless `engine` is given), so a changed scenario file does not reuse the old file's runs; a run's seed is its
+    own subdirectory, so series of more seeds reuse the runs of fewer (run_series' resume checks each run's
+    scenario before reusing it)."""
+    text = f"{scenario.to_yaml()}\nengine {engine or engine_version()}"
     return Path(cache_directory) / "hourglass" / f"{name}-{hashlib.sha256(text.encode()).hexdigest()[:16]}"
 
 
@@ -74,6 +75,55 @@ def rekey_series(cache_directory: Path, scenarios_dir: Path) -> List[tuple]:
             if not any(old.glob("*/seed_*/scenario.yaml")):
                 shutil.rmtree(old)
     return moved
+
+
+CARRIED_FILE = "engine_carried.yaml"
+
+
+def carry_series(cache_directory: Path, scenarios_dir: Path, from_engine: str, because: str,
+                 verify: int = 1) -> Dict[str, List[str]]:
+    """After an engine change that provably leaves the hourglass runs' steps unchanged (see
+    vtap_validate.run_cache.carry_to_this_engine): move each validation series' runs of engine build from_engine to
+    this build's directory, once `verify` of them (the quickest) have been run again with this build and gave the
+    same summary (wall time aside). The moved directory holds engine_carried.yaml (the build, `because`, the runs
+    run again). RuntimeError, moving nothing, if a run run again differs. Returns {"carried", "verified"}."""
+    import shutil
+    import tempfile
+
+    import yaml
+
+    from vtap_hourglass.series import finished_run, run_one, series_plan
+    from vtap_scenario import load_hourglass
+
+    moves, runs = [], []
+    names = sorted({name for mode in SERIES.values() for name, _ in mode.values()})
+    for name in names:
+        scenario = load_hourglass(Path(scenarios_dir) / "hourglass" / f"{name}.yaml")
+        old = series_directory(cache_directory, name, scenario, from_engine)
+        new = series_directory(cache_directory, name, scenario)
+        if not old.is_dir() or new.exists():
+            continue
+        moves.append((old, new))
+        seeds = max((int(d.name.removeprefix("seed_")) for d in old.glob("*/seed_*") if d.is_dir()), default=0)
+        for run, run_dir in series_plan(scenario, seeds, old):
+            done = finished_run(run, run_dir)
+            if done is not None:
+                runs.append((done.get("wall_time_s", 0.0), run, run_dir, done))
+    verified = []
+    with tempfile.TemporaryDirectory(prefix="vtap-carry-") as scratch:
+        for _, run, run_dir, done in sorted(runs, key=lambda r: r[0])[:verify]:
+            scratch_dir = Path(scratch) / run_dir.parent.name / run_dir.name
+            run_one(run, scratch_dir, threads=1)
+            again = finished_run(run, scratch_dir)  # read back from its files, as the stored run is
+            if {k: v for k, v in again.items() if k not in ("wall_time_s", "files")} != \
+                    {k: v for k, v in done.items() if k not in ("wall_time_s", "files")}:
+                raise RuntimeError(f"{run_dir}: run again with this engine, its summary differs: nothing carried")
+            verified.append(str(run_dir.relative_to(cache_directory)))
+    for old, new in moves:
+        shutil.move(str(old), str(new))
+        (new / CARRIED_FILE).write_text(yaml.safe_dump({"from_engine": from_engine, "because": because,
+                                                        "verified_by": verified}), encoding="utf-8")
+    return {"carried": [f"{old.name} -> {new.name}" for old, new in moves], "verified": verified}
 
 
 def _series(ctx: Context, which: str) -> List[Dict]:

@@ -1,6 +1,6 @@
 """An experiment kept at any step (World.save + Experiment.state, the state through JSON) and taken back in another
-object steps on bit for bit as the uninterrupted one: in the middle of a pour in batches, and in the middle of a
-plate program's chunk with readings still ahead."""
+object steps on bit for bit as the uninterrupted one: in the middle of a pour in batches (right after a batch was
+placed onto the bed), and in the middle of a plate program's chunk with readings still ahead."""
 import json
 import pathlib
 
@@ -51,13 +51,9 @@ def test_a_pour_kept_between_batches_settles_as_the_uninterrupted_one(tmp_path):
 
     exp = Experiment(s, threads=1)
     exp.start_pour()
-    while exp.pour_batches()[0] < 2:  # the second batch placed, the third still to come
+    while exp.pour_batches()[0] < 2:  # kept right after the second batch was placed, the third still to come
         exp.advance(BATCH)
-    assert not exp.checkpoint_ready  # just placed: not before a step (the engine's wall springs, see the property)
-    with pytest.raises(ValueError, match="step once before keeping a checkpoint"):
-        exp.state()
-    exp.advance(BATCH)
-    assert exp.mode == POURING and exp.pour_batches() == (2, 3) and exp.checkpoint_ready
+    assert exp.mode == POURING and exp.pour_batches() == (2, 3)
     back = kept_and_taken_back(exp, tmp_path / "pouring.vtap")
     assert back.mode == POURING and back.pour_batches() == (2, 3) and back.pour_grains() == (60, 90)
     resumed = pour_to_the_end(back)[-1]

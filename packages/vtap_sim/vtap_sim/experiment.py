@@ -156,7 +156,6 @@ class Experiment:
         self._solid_volume_m3: float = 0.0
         self._mass_kg: float = 0.0
         self.step_wall_s: float = 0.0  # wall time spent inside World.step (the node reports its share of wall time)
-        self._added_since_step: bool = False  # grains added and not yet stepped (see checkpoint_ready)
 
     @classmethod
     def from_checkpoint(cls, scenario: Scenario, path: str, threads: int = 0,
@@ -178,24 +177,11 @@ class Experiment:
         exp._cache_totals()
         return exp
 
-    @property
-    def checkpoint_ready(self) -> bool:
-        """False between placing a batch of a pour in batches and the next step. The engine's first step after
-        grains are added forgets the tangential springs of the grains' wall contacts (its per-grain index of them
-        is of the old grain count), while World.load rebuilds that index for the grains present and keeps them: a
-        world saved in between would not step on bit for bit as the unsaved one. (A pour in one column adds its
-        grains before any wall contact exists.)"""
-        return not self._added_since_step
-
     def state(self) -> dict[str, Any]:
         """What the world's checkpoint (World.save) does not hold, JSON-ready: the mode, the pour under way and the
-        plate program's queue (Experiment.from_checkpoint takes it back). ValueError when not checkpoint_ready, or
-        for a pour of another fill than the scenario's (the node's Pour action can pour one; a checkpoint keeps only
-        the scenario's)."""
+        plate program's queue (Experiment.from_checkpoint takes it back). ValueError for a pour of another fill than
+        the scenario's (the node's Pour action can pour one; a checkpoint keeps only the scenario's)."""
         p = self._pour
-        if not self.checkpoint_ready:
-            raise ValueError("grains were added since the last step: step once before keeping a checkpoint "
-                             "(Experiment.checkpoint_ready)")
         if p is not None and p.fill != self.scenario.fill:
             raise ValueError("a pour of another fill than the scenario's cannot be kept in a checkpoint")
         return {"mode": self.mode, "tap_index": self.tap_index, "pour": p.to_json() if p else None,
@@ -272,7 +258,6 @@ class Experiment:
         bottom_m = world_builder.next_batch_bottom_m(self.world, fill)
         plan = world_builder.plan_batch(self.scenario, fill, p.pending.pop(0), index, bottom_m)
         world_builder.add_fill(self.world, self.ids, plan)
-        self._added_since_step = True
         p.released_s = self.time_s
         p.fall_s = self._fall_time_s(plan, fill)
         p.quiet_since_s = None
@@ -296,7 +281,6 @@ class Experiment:
             start = time.perf_counter()
             self.world.step(int(n))
             self.step_wall_s += time.perf_counter() - start
-            self._added_since_step = False
 
     def advance(self, max_steps: int, until_s: Optional[float] = None) -> AdvanceResult:
         """Step at most max_steps (and not beyond the first step at or after until_s, if given); returns the steps

@@ -22,7 +22,7 @@ import json
 import pathlib
 import shutil
 import sys
-from typing import Any, Dict, List, Mapping, Optional, Sequence, TextIO
+from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence, TextIO
 
 import vtap_scenario
 from vtap_scenario import Scenario
@@ -169,3 +169,60 @@ def rekey(directory: pathlib.Path) -> List[tuple[str, str]]:
         path.unlink()
         moved.append((path.name, target.name))
     return moved
+
+
+FIGURES_ONLY = ("wall_time_s", "run_code", "engine_version", "resumed", "engine_carried")  # not results of a run
+
+
+def same_figures(a: Dict[str, Any], b: Dict[str, Any]) -> bool:
+    """Whether two records of one scenario hold the same results, bit for bit (what made them and when aside)."""
+    return ({k: v for k, v in a.items() if k not in FIGURES_ONLY} ==
+            {k: v for k, v in b.items() if k not in FIGURES_ONLY})
+
+
+def carry_to_this_engine(directory: pathlib.Path, from_engine: str, unaffected: Callable[[Scenario], bool],
+                         because: str, verify: int = 3, stream: Optional[TextIO] = None) -> Dict[str, List[str]]:
+    """After an engine change that provably leaves some runs' steps unchanged: move the records of engine build
+    from_engine whose scenario unaffected() accepts to this build's keys, once `verify` of them (the quickest
+    that did not fail) have been run again with this build and gave every figure bit for bit. Each carried
+    record says so (engine_carried: the build it was made by, `because`, the records run again). A record whose
+    scenario is affected, or no longer loads, stays where it is (its scenario runs again when asked for).
+    RuntimeError, carrying nothing, if a record run again differs. Returns {"carried", "verified", "left"}: names.
+    """
+    import tempfile
+
+    stream = stream if stream is not None else sys.stderr
+    cache = RunCache(directory, stream=stream)
+    eligible, left = [], []
+    for path in sorted(pathlib.Path(directory).glob("*.json")):
+        record = json.loads(path.read_text(encoding="utf-8"))
+        if record.get("engine_version") != from_engine:
+            continue
+        try:
+            scenario = vtap_scenario.load_text(record["scenario_yaml"])
+        except (KeyError, vtap_scenario.ScenarioError):
+            left.append(path.name)
+            continue
+        if unaffected(scenario):
+            eligible.append((path, record, scenario))
+        else:
+            left.append(path.name)
+    quickest = sorted((e for e in eligible if not run_error(e[1])), key=lambda e: e[1].get("wall_time_s", 0.0))
+    verified = []
+    with tempfile.TemporaryDirectory(prefix="vtap-carry-") as scratch:
+        again = RunCache(pathlib.Path(scratch), stream=stream, reuse=False)
+        for path, record, scenario in quickest[:verify]:
+            print(f"vtap validate: carrying to this engine: running {scenario.name} again to compare "
+                  f"({record.get('wall_time_s', 0.0):.0f} s before)", file=stream, flush=True)
+            if not same_figures(again.run(scenario), record):
+                raise RuntimeError(f"{path.name}: run again with this engine, its figures differ: nothing carried")
+            verified.append(path.name)
+    carried = []
+    for path, record, scenario in eligible:
+        record = dict(record, engine_version=engine_version(), scenario_yaml=scenario.to_yaml(),
+                      engine_carried={"from_engine": from_engine, "because": because, "verified_by": verified})
+        cache._store(scenario, record)
+        if cache.path_for(scenario) != path:
+            path.unlink()
+        carried.append(path.name)
+    return {"carried": carried, "verified": verified, "left": left}
