@@ -23,7 +23,8 @@ from vtap_validate.run_cache import carry_to_this_engine
 UNAFFECTED = {
     "no-grains-added-after-stepping": (
         lambda scenario: scenario.fill.stages.count == 1,
-        "engine change 'World::add_sphere(s) extends the per-grain index of wall records' (session 19): it acts "
+        "the engine change of commit 30e95d9 (World::add_sphere(s) extends the per-grain index of wall records): "
+        "it acts "
         "only when grains are added to a world that has stepped with wall contacts; a pour from one column "
         "(fill.stages.count 1) adds its grains before the first step, and an hourglass fills and opens fresh "
         "worlds before they step"),

@@ -732,3 +732,10 @@ def test_carry_to_this_engine_moves_the_unaffected_records_once_some_give_the_sa
                                          "verified_by": ["tiny_one-00000000000000aa.json"]}
     assert carried["pour"] == made["pour"] and RunCache(cache).cached(staged) is None
     assert not (cache / "tiny_one-00000000000000aa.json").exists()
+    from vtap_validate import markdown
+
+    page = markdown.render([], "quick", "vtap validate", tmp_path / "validation.md", [carried])
+    assert ("1 of 1 runs were made by engine build 0.0.0+old and carried to the build they are listed with "
+            "(scripts/carry_run_cache.py) because the change between them leaves them alone: the change touches "
+            "only X. Run again with the new build, every figure bit for bit: tiny_one-00000000000000aa.json") in page
+    assert "(carried: see above)" in page

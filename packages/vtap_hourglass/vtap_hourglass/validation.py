@@ -80,6 +80,14 @@ def rekey_series(cache_directory: Path, scenarios_dir: Path) -> List[tuple]:
 CARRIED_FILE = "engine_carried.yaml"
 
 
+def _summary_text(summary: Dict) -> str:
+    """A run summary as comparable text, its wall time and file paths aside (as JSON: a NaN is a NaN)."""
+    import json
+
+    return json.dumps({k: v for k, v in summary.items() if k not in ("wall_time_s", "files")}, sort_keys=True,
+                      default=str)
+
+
 def carry_series(cache_directory: Path, scenarios_dir: Path, from_engine: str, because: str,
                  verify: int = 1) -> Dict[str, List[str]]:
     """After an engine change that provably leaves the hourglass runs' steps unchanged (see
@@ -115,8 +123,7 @@ def carry_series(cache_directory: Path, scenarios_dir: Path, from_engine: str, b
             scratch_dir = Path(scratch) / run_dir.parent.name / run_dir.name
             run_one(run, scratch_dir, threads=1)
             again = finished_run(run, scratch_dir)  # read back from its files, as the stored run is
-            if {k: v for k, v in again.items() if k not in ("wall_time_s", "files")} != \
-                    {k: v for k, v in done.items() if k not in ("wall_time_s", "files")}:
+            if _summary_text(again) != _summary_text(done):
                 raise RuntimeError(f"{run_dir}: run again with this engine, its summary differs: nothing carried")
             verified.append(str(run_dir.relative_to(cache_directory)))
     for old, new in moves:

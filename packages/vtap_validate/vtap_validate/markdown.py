@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import os
 import pathlib
-from typing import List, Sequence, Tuple
+from typing import Any, Dict, List, Sequence, Tuple
 
 from vtap_validate.registry import Check, Outcome
 from vtap_validate.provenance import run_code_version
@@ -80,16 +80,32 @@ def render(results: List[Tuple[Check, Outcome]], mode: str, command: str, md_pat
               f"recorded with the run but not part of its key; this page's code is {current}, and "
               f"{sum(m != current for m in made_by)} of {len(runs)} runs were made by other code or before the "
               "digest was recorded (`vtap validate --no-reuse` runs them again).", ""]
+    lines += _carried(runs)
     rows = []
     for r, code in zip(runs, made_by, strict=True):
+        engine = r["engine_version"] + (" (carried: see above)" if r.get("engine_carried") else "")
         if r.get("error"):
             rows.append((r["scenario"], "", "FAILED: " + r["error"].split(";")[0], "", f"{r['wall_time_s']:.0f}", "",
-                         r["engine_version"], code))
+                         engine, code))
             continue
         rows.append((r["scenario"], r["pour"]["particle_count"], "settled" if r["pour"]["success"] else "NOT settled",
                      r["taps"]["tap_index"][-1] if r["taps"]["tap_index"] else 0, f"{r['wall_time_s']:.0f}",
-                     f"{r['max_overlap_ratio_poured']:.4f} / {r['max_overlap_ratio_end']:.4f}", r["engine_version"],
-                     code))
+                     f"{r['max_overlap_ratio_poured']:.4f} / {r['max_overlap_ratio_end']:.4f}", engine, code))
     lines += _table(("scenario", "grains", "pour", "taps", "wall time [s]", "overlap poured / end", "engine",
                      "run code"), rows)
     return "\n".join(lines) + "\n"
+
+
+def _carried(runs: Sequence[Dict[str, Any]]) -> List[str]:
+    """A paragraph per engine change the runs were carried over (scripts/carry_run_cache.py): from which build,
+    why the change leaves them alone, which runs were run again to show it."""
+    changes: Dict[tuple, int] = {}
+    for r in runs:
+        c = r.get("engine_carried")
+        if c:
+            key = (c["from_engine"], c["because"], tuple(c["verified_by"]))
+            changes[key] = changes.get(key, 0) + 1
+    return [f"{n} of {len(runs)} runs were made by engine build {old} and carried to the build they are listed "
+            f"with (scripts/carry_run_cache.py) because the change between them leaves them alone: {because}. Run "
+            f"again with the new build, every figure bit for bit: {', '.join(verified) or 'none'}.\n"
+            for (old, because, verified), n in changes.items()]

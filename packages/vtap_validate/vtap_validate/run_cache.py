@@ -174,10 +174,14 @@ def rekey(directory: pathlib.Path) -> List[tuple[str, str]]:
 FIGURES_ONLY = ("wall_time_s", "run_code", "engine_version", "resumed", "engine_carried")  # not results of a run
 
 
-def same_figures(a: Dict[str, Any], b: Dict[str, Any]) -> bool:
-    """Whether two records of one scenario hold the same results, bit for bit (what made them and when aside)."""
-    return ({k: v for k, v in a.items() if k not in FIGURES_ONLY} ==
-            {k: v for k, v in b.items() if k not in FIGURES_ONLY})
+def same_figures(old: Dict[str, Any], new: Dict[str, Any]) -> bool:
+    """Whether a newer record of the same scenario holds every figure of an older one, bit for bit (what made them
+    and when aside; a figure the older code did not record is not compared). Compared as JSON: a NaN is a NaN."""
+    def text(record: Dict[str, Any], keys: Sequence[str]) -> str:
+        return json.dumps({k: record.get(k) for k in keys}, sort_keys=True)
+
+    keys = [k for k in old if k not in FIGURES_ONLY]
+    return all(k in new for k in keys) and text(old, keys) == text(new, keys)
 
 
 def carry_to_this_engine(directory: pathlib.Path, from_engine: str, unaffected: Callable[[Scenario], bool],
@@ -214,7 +218,7 @@ def carry_to_this_engine(directory: pathlib.Path, from_engine: str, unaffected: 
         for path, record, scenario in quickest[:verify]:
             print(f"vtap validate: carrying to this engine: running {scenario.name} again to compare "
                   f"({record.get('wall_time_s', 0.0):.0f} s before)", file=stream, flush=True)
-            if not same_figures(again.run(scenario), record):
+            if not same_figures(record, again.run(scenario)):
                 raise RuntimeError(f"{path.name}: run again with this engine, its figures differ: nothing carried")
             verified.append(path.name)
     carried = []
