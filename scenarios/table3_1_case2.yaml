@@ -28,9 +28,12 @@
 # of sim time; settled after 2.766 s (0.52 s after the last batch), 4180 s; poured bulk packing 0.6209, apparent
 # 0.6009, bed 0.30 m deep; the largest overlap of the settled bed 9.0 % of the smaller radius. With the guard at 25 %
 # a trial ran through 7 of the 10 batches without a stop.
-# What to expect: hours here: the pour above, then 4.5 s of sim time of taps and rests at ~40 min per second on one
-# thread (not run to the end yet). vtap validate keeps the poured bed in its run cache until the record is stored,
-# so a run stopped during the taps taps that bed when asked again.
+# Those figures are of the engine before commit 30e95d9, which dropped the grains' wall-contact springs for one step
+# at each batch placement (fixed there); that run's taps, stopped after 3 of 12 (two threads, ~7 min per tap), read
+# apparent packing 0.6101 / 0.6122 / 0.6138 after 1 / 2 / 3 taps.
+# What to expect: hours here: the pour above, then 4.5 s of sim time of taps and rests at ~28 min per second on two
+# threads. A run is kept every ten minutes, so `vtap validate --run scenarios/table3_1_case2.yaml --threads 2` makes
+# it over several sittings.
 # vtap validate --full runs it; --quick uses table3_1_case2_scaled. The paper reports 64.34 %; our figure is the bulk
 # packing fraction after the last tap (away from the wall, floor and surface), compared in docs/validation.md.
 name: table3_1_case2
