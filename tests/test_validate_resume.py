@@ -144,3 +144,24 @@ def test_vtap_validate_run_makes_a_record_and_a_killed_run_goes_on_from_its_pour
     bad = subprocess.run([str(vtap), "validate", "--run", str(tmp_path / "nope.yaml")], cwd=REPO,
                          capture_output=True, text=True, timeout=60)
     assert bad.returncode == 2 and "--run" in bad.stderr and "nope.yaml" in bad.stderr
+
+
+def test_a_run_the_engine_stops_after_a_kept_point_gives_a_record_of_the_error_over_all_its_goes(tmp_path,
+                                                                                                monkeypatch):
+    # kept once during the pour, stopped, then stopped by the engine's overlap guard when asked again: the record
+    # says why, counts the wall time of both goes, and nothing stays kept
+    scenario = tiny(14, **{"time_step.max_overlap_ratio": 0.02})
+    cache = RunCache(tmp_path, threads=1, stream=io.StringIO(), keep_every_s=0.0)
+    stop_after(monkeypatch, lambda phase, taps: phase == kept_run.POURING)
+    with pytest.raises(Stopped):
+        cache.run(scenario)
+    monkeypatch.undo()
+    run_file = cache.kept_dir_for(scenario) / kept_run.RUN_FILE
+    meta = json.loads(run_file.read_text(encoding="utf-8"))
+    run_file.write_text(json.dumps(dict(meta, wall_time_s=1000.0)), encoding="utf-8")  # as after a long first go
+    log = io.StringIO()
+    record = RunCache(tmp_path, threads=1, stream=log).run(scenario)
+    assert record["error"].startswith("BlowUpError") and "FAILED: BlowUpError" in log.getvalue()
+    assert "going on with the run kept in" in log.getvalue()
+    assert 1000.0 < record["wall_time_s"] < 1100.0
+    assert not cache.kept_dir_for(scenario).exists() and cache.cached(scenario)["error"] == record["error"]

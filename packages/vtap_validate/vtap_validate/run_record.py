@@ -95,12 +95,13 @@ def run_guarded(scenario: Scenario, threads: int, stream: TextIO, kept_dir: Opti
     import vtap_engine
 
     started = time.monotonic()
+    keeper = KeptRun(kept_dir, scenario, keep_every_s) if kept_dir is not None else None
     try:
-        return _run(scenario, threads, stream, kept_dir, keep_every_s)
+        return _run(scenario, threads, stream, keeper)
     except (vtap_engine.BlowUpError, RuntimeError) as exc:  # the engine refused to go on: a finding, kept
         record = {"scenario": scenario.name, "error": f"{type(exc).__name__}: {exc}",
                   "engine_version": engine_version(), "run_code": run_code_version(),
-                  "wall_time_s": time.monotonic() - started,
+                  "wall_time_s": keeper.wall_time_s() if keeper is not None else time.monotonic() - started,
                   "scenario_yaml": scenario.to_yaml()}
         print(f"vtap validate: {scenario.name}: FAILED: {record['error']}", file=stream, flush=True)
         return record
@@ -147,8 +148,7 @@ def _pour(scenario: Scenario, threads: int, stream: TextIO, keeper: Optional[Kep
     return exp, poured, figures
 
 
-def _run(scenario: Scenario, threads: int, stream: TextIO, kept_dir: Optional[pathlib.Path] = None,
-         keep_every_s: float = KEEP_EVERY_S) -> Dict[str, Any]:
+def _run(scenario: Scenario, threads: int, stream: TextIO, keeper: Optional[KeptRun]) -> Dict[str, Any]:
     from vtap_bringup.headless_run import run_taps, summarise
     from vtap_bringup.progress import TapProgress
 
@@ -156,7 +156,6 @@ def _run(scenario: Scenario, threads: int, stream: TextIO, kept_dir: Optional[pa
     from vtap_validate.structure import interior_order
 
     started = time.monotonic()
-    keeper = KeptRun(kept_dir, scenario, keep_every_s) if kept_dir is not None else None
     resumed = _resume(scenario, threads, stream, keeper)
     exp, poured, figures = _pour(scenario, threads, stream, keeper, resumed)
     print(f"vtap validate: {scenario.name}: {poured.message}; {poured.state.particle_count} grains, "
