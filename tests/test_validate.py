@@ -484,6 +484,26 @@ def test_quick_table_3_1_shows_the_full_size_cases_the_cache_holds_without_runni
     assert ("case 3 at full size: settled after 0.5 s of sim time; poured bulk packing 0.5800, schedule complete "
             "after 4 taps") in outcome.notes
     assert "cases 3 and 4 at full size: vtap case 4 - case 3 = +0.0400 (paper +0.0179)" in outcome.notes
+    # the cases the cache lacks: how to make them, and how far a run kept in the cache has got
+    assert ("case 1 at full size: not in the run cache (`vtap validate --run scenarios/table3_1_case1.yaml` makes the "
+            "case's own bed, `vtap validate --full` all of them; hours, kept as they go)") in outcome.notes
+    assert any(n.startswith("case 3 at full size: 2 of its 3 beds not in the run cache") for n in outcome.notes)
+    import json
+
+    from vtap_validate import kept_run
+
+    kept = ctx.cache.kept_dir_for(ctx.scenario("table3_1_case2"))
+    kept.mkdir(parents=True)
+    (kept / kept_run.RUN_FILE).write_text(json.dumps({
+        "phase": "tapping", "sim_time_s": 2.5, "wall_time_s": 5400.0,
+        "taps": {"readings": [{"tap_index": 0}, {"tap_index": 3}]}}))
+    notes = table_3_1.run(ctx).notes
+    assert any(n.startswith("case 2 at full size: not in the run cache") and
+               n.endswith("; under way: table3_1_case2: tapping, after tap 3 (2.5 s of sim time); 5400 s of wall "
+                          "time spent") for n in notes), notes
+    import shutil
+
+    shutil.rmtree(kept.parent)
     store("table3_1_case5", {"error": "BlowUpError: overlap"})
     outcome = table_3_1.run(Context(mode=QUICK, cache=RunCache(tmp_path / "cache"), scenarios_dir=REPO / "scenarios",
                                     out_dir=tmp_path))  # a fresh cache: the first one keeps what it read

@@ -30,6 +30,29 @@ KEEP_EVERY_S = 600.0  # wall time between kept points: at most this much of a st
 POURING, TAPPING = "pouring", "tapping"
 
 
+def describe(meta: Dict[str, Any]) -> str:
+    """Where a kept run is, from its run.json: "pouring, 1.38 s of sim time", "the poured bed", "tapping, after tap
+    3 (2.6 s of sim time)"."""
+    sim = f"{meta['sim_time_s']:.4g} s of sim time" if "sim_time_s" in meta else ""
+    if meta["phase"] == POURING:
+        return "pouring" + (f", {sim}" if sim else "")
+    taps = meta.get("taps")
+    if taps is None:
+        return "the poured bed"
+    if not taps["readings"]:
+        return "tapping" + (f", {sim}" if sim else "")
+    return f"tapping, after tap {max(r['tap_index'] for r in taps['readings'])}" + (f" ({sim})" if sim else "")
+
+
+def status(directory: pathlib.Path) -> Optional[str]:
+    """A kept run's state in a line ("tapping, after tap 3 (...); 5400 s of wall time spent"), None if none is kept."""
+    path = pathlib.Path(directory) / RUN_FILE
+    if not path.is_file():
+        return None
+    meta = json.loads(path.read_text(encoding="utf-8"))
+    return f"{describe(meta)}; {meta['wall_time_s']:.0f} s of wall time spent"
+
+
 @dataclass
 class Resumed:
     """A kept run taken back: the experiment where it was, and what the run had before it."""
@@ -41,6 +64,7 @@ class Resumed:
     poured: Any = None                  # PourFinished (tapping)
     figures: Dict[str, float] = field(default_factory=dict)  # taken right after the pour (tapping)
     taps: Any = None                    # headless_run.TapsUnderWay (tapping)
+    where: str = ""                     # kept_run.describe of the point
 
 
 class KeptRun:
@@ -81,7 +105,8 @@ class KeptRun:
         self._earlier_s = float(meta["wall_time_s"])
         self._started = self._last_kept = time.monotonic()
         self.resumed = list(meta["resumed"]) + [{"phase": meta["phase"], "sim_time_s": exp.time_s}]
-        out = Resumed(exp=exp, phase=meta["phase"], wall_time_s=self._earlier_s, resumed=self.resumed)
+        out = Resumed(exp=exp, phase=meta["phase"], wall_time_s=self._earlier_s, resumed=self.resumed,
+                      where=describe(meta))
         if meta["phase"] == TAPPING:
             p = meta["pour"]
             out.poured = PourFinished(settled=p["settled"], message=p["message"], state=BedState.from_json(p["state"]))
@@ -113,7 +138,7 @@ class KeptRun:
         self.directory.mkdir(parents=True, exist_ok=True)
         world_file = f"step-{int(exp.world.step_count)}.vtap"
         meta = {"scenario_yaml": self.scenario.to_yaml(), "engine_version": engine_version(),
-                "run_code": run_code_version(), "phase": phase, "world_file": world_file,
+                "run_code": run_code_version(), "phase": phase, "world_file": world_file, "sim_time_s": exp.time_s,
                 "experiment": exp.state(), "wall_time_s": self.wall_time_s(), "resumed": self.resumed,
                 "pour": None if poured is None else {"settled": poured.settled, "message": poured.message,
                                                      "state": poured.state.to_json(), "figures": figures},

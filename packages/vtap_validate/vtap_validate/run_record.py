@@ -117,11 +117,7 @@ def _resume(scenario: Scenario, threads: int, stream: TextIO, keeper: Optional[K
             print(f"vtap validate: {scenario.name}: starting again ({why_not}, {keeper.directory})", file=stream,
                   flush=True)
         return None
-    where = (f"pouring, {resumed.exp.time_s:.4g} s of sim time" if resumed.phase == kept_run.POURING
-             else "the poured bed" if resumed.taps is None
-             else f"tapping, after tap {max(r.tap_index for r in resumed.taps.readings)}"
-             if resumed.taps.readings else "tapping")
-    print(f"vtap validate: {scenario.name}: going on with the run kept in {keeper.directory} ({where}; "
+    print(f"vtap validate: {scenario.name}: going on with the run kept in {keeper.directory} ({resumed.where}; "
           f"{resumed.wall_time_s:.0f} s of wall time spent)", file=stream, flush=True)
     return resumed
 

@@ -24,6 +24,7 @@ from typing import Dict, List, Sequence, Tuple
 import numpy as np
 
 from vtap_validate import correlations as corr
+from vtap_validate import kept_run
 from vtap_validate.checks import plotting
 from vtap_validate.comparison import band, compare
 from vtap_validate.registry import FULL, QUICK, Check, Context, Outcome
@@ -99,6 +100,25 @@ def _full_size_in_cache(ctx: Context) -> Dict[int, Tuple[object, dict, List[Tupl
                      if r is not None]
             found[case] = (s, rec, seeds)
     return found
+
+
+def _full_size_missing(ctx: Context, full: Dict[int, Tuple[object, dict, List[Tuple[int, dict]]]]) -> List[str]:
+    """Quick mode: a line for each full-size case (or seed variant) the cache has no record of, with how to make it
+    and how far a run of it kept in the cache has got."""
+    lines = []
+    for case in sorted(PAPER):
+        s = ctx.scenario(f"table3_1_case{case}")
+        missing = [v for v in [s] + seed_variants(ctx, case) if ctx.cache.cached(v) is None]
+        if not missing:
+            continue
+        kept = [f"{v.name}: {state}" for v in missing
+                if (state := kept_run.status(ctx.cache.kept_dir_for(v))) is not None]
+        what = ("not in the run cache" if s in missing else
+                f"{len(missing)} of its {1 + len(SEED_OFFSETS)} beds not in the run cache")
+        lines.append(f"case {case} at full size: {what} (`vtap validate --run scenarios/{s.name}.yaml` makes the "
+                     f"case's own bed, `vtap validate --full` all of them; hours, kept as they go)"
+                     + (f"; under way: {'; '.join(kept)}" if kept else ""))
+    return lines
 
 
 def _full_size_runs(ctx: Context) -> Dict[int, Tuple[object, dict, List[Tuple[int, dict]]]]:
@@ -189,6 +209,8 @@ def run(ctx: Context) -> Outcome:
         if ctx.mode == QUICK:
             outcome.tables.append(("Table 3-1 at full size: the cases the run cache holds (not run by quick mode)",
                                    full_header, _full_rows(full)))
+    if ctx.mode == QUICK:
+        outcome.notes += _full_size_missing(ctx, full)
     fig, ax = plotting.figure(6.0, 3.8)
     x = list(range(1, len(ours) + 1))
     three = ctx.mode == QUICK and bool(full)  # paper, scaled, full size from the cache
