@@ -144,6 +144,16 @@ def test_vtap_validate_run_makes_a_record_and_a_killed_run_goes_on_from_its_pour
     bad = subprocess.run([str(vtap), "validate", "--run", str(tmp_path / "nope.yaml")], cwd=REPO,
                          capture_output=True, text=True, timeout=60)
     assert bad.returncode == 2 and "--run" in bad.stderr and "nope.yaml" in bad.stderr
+    other = tiny(16)
+    other_path = tmp_path / "other.yaml"
+    other_path.write_text(other.to_yaml(), encoding="utf-8")
+    holder = kept_run.KeptRun(cache.kept_dir_for(other), other)
+    holder.hold()  # as another process making that run
+    busy = subprocess.run([str(vtap), "validate", "--run", str(other_path), "--cache", str(tmp_path / "cache")],
+                          cwd=REPO, capture_output=True, text=True, timeout=120)
+    holder.let_go()
+    assert busy.returncode == 2 and "another process is making this run" in busy.stderr
+    assert not cache.path_for(other).exists()
 
 
 def test_a_run_the_engine_stops_after_a_kept_point_gives_a_record_of_the_error_over_all_its_goes(tmp_path,
@@ -165,3 +175,17 @@ def test_a_run_the_engine_stops_after_a_kept_point_gives_a_record_of_the_error_o
     assert "going on with the run kept in" in log.getvalue()
     assert 1000.0 < record["wall_time_s"] < 1100.0
     assert not cache.kept_dir_for(scenario).exists() and cache.cached(scenario)["error"] == record["error"]
+
+
+def test_a_run_another_process_is_making_is_not_made_twice(tmp_path):
+    # the kept run's lock (flock: a second open description conflicts as another process would) makes a second
+    # go refuse, naming the run, without a record; once it is let go, the run is made
+    scenario = tiny(15)
+    cache = RunCache(tmp_path, threads=1, stream=io.StringIO())
+    other = kept_run.KeptRun(cache.kept_dir_for(scenario), scenario)
+    other.hold()
+    with pytest.raises(kept_run.RunBusy, match="tiny_resume: another process is making this run"):
+        cache.run(scenario)
+    assert cache.cached(scenario) is None
+    other.let_go()
+    assert cache.run(scenario)["taps"]["tap_index"][-1] == 4

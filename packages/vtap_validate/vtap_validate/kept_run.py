@@ -13,6 +13,10 @@ What is kept, in the run's directory (RunCache.kept_dir_for):
 
 A point is kept every every_s seconds of wall time and at the end of the pour. run.json is written last and whole
 (renamed into place), naming its world file: a run stopped while keeping goes on from the point kept before.
+
+One process at a time makes a run: KeptRun.hold() takes an exclusive lock (flock on <directory>/lock, let go when
+the process ends, however it ends) and raises RunBusy while another process holds it, so a second `vtap validate`
+asked for the same run does not make it twice over the same kept points.
 """
 from __future__ import annotations
 
@@ -26,6 +30,7 @@ from vtap_scenario import Scenario
 from vtap_validate.provenance import engine_version, run_code_version
 
 RUN_FILE = "run.json"
+LOCK_FILE = "lock"
 KEEP_EVERY_S = 600.0  # wall time between kept points: at most this much of a stopped run is done again
 POURING, TAPPING = "pouring", "tapping"
 
@@ -51,6 +56,10 @@ def status(directory: pathlib.Path) -> Optional[str]:
         return None
     meta = json.loads(path.read_text(encoding="utf-8"))
     return f"{describe(meta)}; {meta['wall_time_s']:.0f} s of wall time spent"
+
+
+class RunBusy(Exception):
+    """Another process is making this run (it holds the kept run's lock)."""
 
 
 @dataclass
@@ -79,6 +88,26 @@ class KeptRun:
         self._earlier_s = 0.0  # wall time of the goes before this one, up to the point resumed from
         self._last_kept = self._started
         self.resumed: List[Dict[str, Any]] = []
+        self._lock: Optional[Any] = None
+
+    def hold(self) -> None:
+        """Take the run's lock for this process (RunBusy if another holds it); let_go() gives it back."""
+        import fcntl
+
+        self.directory.mkdir(parents=True, exist_ok=True)
+        lock = open(self.directory / LOCK_FILE, "a")  # noqa: SIM115 -- held open for the run's lifetime
+        try:
+            fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            lock.close()
+            raise RunBusy(f"{self.scenario.name}: another process is making this run (its kept points are in "
+                          f"{self.directory}); let it finish or stop it first") from None
+        self._lock = lock
+
+    def let_go(self) -> None:
+        if self._lock is not None:
+            self._lock.close()  # closing the file releases the flock
+            self._lock = None
 
     def wall_time_s(self) -> float:
         return self._earlier_s + time.monotonic() - self._started
@@ -149,7 +178,7 @@ class KeptRun:
         run_partial = self.directory / (RUN_FILE + ".partial")  # the run file last and whole: it marks the point
         run_partial.write_text(json.dumps(meta, indent=1) + "\n", encoding="utf-8")
         run_partial.replace(self.directory / RUN_FILE)
-        for old in self.directory.glob("step-*.vtap*"):
+        for old in self.directory.glob("step-*.vtap*"):  # (not the lock)
             if old.name != world_file:
                 old.unlink()
         self._last_kept = time.monotonic()

@@ -91,11 +91,13 @@ def run_guarded(scenario: Scenario, threads: int, stream: TextIO, kept_dir: Opti
     """The run's record; a run the engine stops gives a record with "error". With kept_dir the run is kept there
     while it goes (vtap_validate.kept_run: every keep_every_s seconds of wall time and at the end of the pour), and
     a run kept there by an earlier go of the same scenario and code that was stopped before its record was stored
-    goes on from its last kept point instead of starting again."""
+    goes on from its last kept point instead of starting again; RunBusy while another process makes that run."""
     import vtap_engine
 
     started = time.monotonic()
     keeper = KeptRun(kept_dir, scenario, keep_every_s) if kept_dir is not None else None
+    if keeper is not None:
+        keeper.hold()  # RunBusy (not a finding of the run: no record) while another process makes it
     try:
         return _run(scenario, threads, stream, keeper)
     except (vtap_engine.BlowUpError, RuntimeError) as exc:  # the engine refused to go on: a finding, kept
@@ -105,6 +107,9 @@ def run_guarded(scenario: Scenario, threads: int, stream: TextIO, kept_dir: Opti
                   "scenario_yaml": scenario.to_yaml()}
         print(f"vtap validate: {scenario.name}: FAILED: {record['error']}", file=stream, flush=True)
         return record
+    finally:
+        if keeper is not None:
+            keeper.let_go()
 
 
 def _resume(scenario: Scenario, threads: int, stream: TextIO, keeper: Optional[KeptRun]) -> Optional[Resumed]:

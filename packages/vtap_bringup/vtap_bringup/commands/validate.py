@@ -47,6 +47,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 def run_scenarios(paths: list[str], args: argparse.Namespace) -> int:
     """--run: each scenario's record in the cache (made, gone on with, or reused), its main figures printed."""
     import vtap_scenario
+    from vtap_validate.kept_run import RunBusy
     from vtap_validate.run_cache import RunCache, run_error
 
     try:
@@ -57,7 +58,12 @@ def run_scenarios(paths: list[str], args: argparse.Namespace) -> int:
     cache = RunCache(pathlib.Path(args.cache), threads=args.threads, reuse=not args.no_reuse)
     status = 0
     for scenario in scenarios:
-        record = cache.run(scenario)
+        try:
+            record = cache.run(scenario)
+        except RunBusy as exc:
+            print(f"vtap validate: {exc}", file=sys.stderr)
+            status = max(status, 2)
+            continue
         if run_error(record):
             print(f"vtap validate: {scenario.name}: the engine stopped the run: {run_error(record)}")
             status = 1
