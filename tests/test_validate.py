@@ -656,6 +656,11 @@ def test_the_compaction_check_compares_the_late_readings_of_the_long_programs(tm
     assert "400-tap program, 14 mm minus 3 mm drop" in interior, interior
     assert "(not checked): +0.0020 +/- 0.0002 (+8.94 sigma);" in interior, interior
     assert not any(c.quantity.startswith("bulk packing") for c in outcome.comparisons)
+    # where each drop leads, at 2 standard errors: the late readings only, the way late_shift goes
+    leads, = [m for m in outcome.notes if m.startswith("resolved at 2 standard errors in the long programs")]
+    ahead = "the 14 mm drop ahead at 238, 308, 400 taps, the 3 mm drop ahead at no reading" if rises else \
+        "the 14 mm drop ahead at no reading, the 3 mm drop ahead at 238, 308, 400 taps"
+    assert ahead in leads and "at the anvil at 25 g (3 mm) and 53 g (14 mm)" in leads, leads
 
 
 def test_a_long_pour_prints_a_status_line_at_most_every_so_often():

@@ -25,6 +25,7 @@ its interior, so the two tell whether the drops differ inside the bed or only in
 from __future__ import annotations
 
 import math
+from typing import Sequence, Tuple
 
 import numpy as np
 
@@ -152,6 +153,7 @@ def _late_program(ctx: Context, outcome: Outcome) -> None:
                              f"{len(low.seeds)} pairs ± standard error): "
                              + ", ".join(f"{int(c)}: {d:+.4f} ± {e:.4f}" for c, (d, e) in
                                          zip(n3[1:], steps, strict=True)))
+        outcome.notes.append(_who_leads(ctx, n3[1:], steps))
     rows = []
     fig, ax = plotting.figure()
     for ens, colour in ((low, "tab:blue"), (high, "tab:red")):
@@ -170,6 +172,26 @@ def _late_program(ctx: Context, outcome: Outcome) -> None:
     ax.axvspan(last / 2.0, last, color="0.9", zorder=0, label="late readings (checked)")
     plotting.tap_axes(ax, "apparent packing fraction (at rest)", f"Long tap programs, paired beds ({ctx.mode})")
     outcome.plots.append(plotting.save(fig, ctx.out_dir / "compaction_law_long.png"))
+
+
+def _who_leads(ctx: Context, counts: np.ndarray, steps: Sequence[Tuple[float, float]]) -> str:
+    """Where one drop's beds are resolved ahead of the other's (RESOLVED_SIGMAS), beside the container's deceleration
+    at the anvil of each drop: the reading to set the late comparison against (not checked)."""
+    def resolved(sign: int) -> str:
+        taps = [str(int(c)) for c, (d, e) in zip(counts, steps, strict=True)
+                if e > 0 and sign * d / e >= RESOLVED_SIGMAS]
+        return f"at {', '.join(taps)} taps" if taps else "at no reading"
+
+    g = {}
+    for name in ("usp616_method2", "usp616_method1"):
+        profile = ctx.scenario(f"{name}_scaled").tap_profile()
+        g[name] = profile.impact_speed_mps / profile.impact_duration_s / profile.gravity_mps2
+    return (f"resolved at {RESOLVED_SIGMAS:g} standard errors in the long programs: the 14 mm drop ahead "
+            f"{resolved(+1)}, the 3 mm drop ahead {resolved(-1)} (not checked). The container stops at "
+            f"the anvil at {g['usp616_method2']:.0f} g (3 mm) and {g['usp616_method1']:.0f} g (14 mm); well above "
+            "the accelerations (about 3 g) beyond which Nowak et al. (Phys. Rev. E 57, 1971, 1998) found the "
+            "steady-state density of a vibrated bed to fall as the acceleration rises, so a stronger drop that "
+            "compacts faster early and ends less dense late is what that branch would give")
 
 
 def _late_of_both(low: Ensemble, high: Ensemble, last: int, key: str = "packing_fraction"):
