@@ -131,6 +131,10 @@ def test_vtap_validate_run_makes_a_record_and_a_killed_run_goes_on_from_its_pour
     os.killpg(first.pid, signal.SIGKILL)
     first.communicate()
     assert kept.is_file() and not cache.path_for(scenario).exists()
+    listed = subprocess.run([str(vtap), "validate", "--kept", "--cache", str(tmp_path / "cache")], cwd=REPO,
+                            capture_output=True, text=True, timeout=60)
+    assert listed.returncode == 0 and listed.stdout.startswith(f"{kept.parent.name}: the poured bed; ")
+    assert "last kept 0 min ago; stopped: asked again, it goes on\n" in listed.stdout, listed.stdout
 
     done = subprocess.run(command, cwd=REPO, capture_output=True, text=True, timeout=300)
     assert done.returncode == 0, done.stderr
@@ -189,3 +193,26 @@ def test_a_run_another_process_is_making_is_not_made_twice(tmp_path):
     assert cache.cached(scenario) is None
     other.let_go()
     assert cache.run(scenario)["taps"]["tap_index"][-1] == 4
+
+
+def test_the_kept_runs_are_listed_with_where_they_are_and_who_makes_them(tmp_path, monkeypatch):
+    scenario = tiny(17)
+    cache = RunCache(tmp_path, threads=1, stream=io.StringIO())
+    assert kept_run.survey(tmp_path) == []
+    stop_after(monkeypatch, lambda phase, taps: phase == kept_run.TAPPING and taps is None)
+    with pytest.raises(Stopped):
+        cache.run(scenario)
+    monkeypatch.undo()
+    kept = cache.kept_dir_for(scenario)
+    line, = kept_run.survey(tmp_path)
+    assert line.startswith(f"{kept.name}: the poured bed; ") and line.endswith("stopped: asked again, it goes on")
+    holder = kept_run.KeptRun(kept, scenario)
+    holder.hold()
+    assert kept_run.survey(tmp_path)[0].endswith("being made now (its lock is held)")
+    holder.let_go()
+    meta = json.loads((kept / kept_run.RUN_FILE).read_text(encoding="utf-8"))
+    (kept / kept_run.RUN_FILE).write_text(json.dumps(dict(meta, run_code="0123456789ab")), encoding="utf-8")
+    (kept / kept_run.LOCK_FILE).unlink()
+    line, = kept_run.survey(tmp_path)
+    assert "kept by code older than the lock" in line
+    assert line.endswith("run code 0123456789ab): this code would start it again")

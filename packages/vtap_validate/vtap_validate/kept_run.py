@@ -62,6 +62,44 @@ class RunBusy(Exception):
     """Another process is making this run (it holds the kept run's lock)."""
 
 
+def busy(directory: pathlib.Path) -> Optional[bool]:
+    """Whether a process holds the run's lock now (None: no lock file, a run kept by code older than the lock)."""
+    import fcntl
+
+    path = pathlib.Path(directory) / LOCK_FILE
+    if not path.is_file():
+        return None
+    with open(path, "a") as lock:
+        try:
+            fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            return True
+        fcntl.flock(lock, fcntl.LOCK_UN)
+    return False
+
+
+def survey(cache_directory: pathlib.Path) -> List[str]:
+    """A line for each run kept in a run cache: its state, when it was last kept, whether a process is making it
+    now, and whether this code would go on with it (same engine build and run code) or start again."""
+    lines = []
+    now = time.time()
+    for directory in sorted((pathlib.Path(cache_directory) / "kept").glob("*")):
+        path = directory / RUN_FILE
+        if not path.is_file():
+            continue
+        meta = json.loads(path.read_text(encoding="utf-8"))
+        held = busy(directory)
+        who = {True: "being made now (its lock is held)", False: "stopped: asked again, it goes on",
+               None: f"kept by code older than the lock: a process is probably making it if it was kept within "
+                     f"the last {KEEP_EVERY_S / 60.0:.0f} min"}[held]
+        same = meta.get("engine_version") == engine_version() and meta.get("run_code") == run_code_version()
+        code = "" if same else (f"; kept by other code (engine {meta.get('engine_version')}, run code "
+                                f"{meta.get('run_code')}): this code would start it again")
+        lines.append(f"{directory.name}: {describe(meta)}; {meta['wall_time_s']:.0f} s of wall time spent; last kept "
+                     f"{(now - path.stat().st_mtime) / 60.0:.0f} min ago; {who}{code}")
+    return lines
+
+
 @dataclass
 class Resumed:
     """A kept run taken back: the experiment where it was, and what the run had before it."""

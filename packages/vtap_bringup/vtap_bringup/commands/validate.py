@@ -8,6 +8,7 @@ node set's steps without ROS) and cached in --cache, so a second call only re-re
 `vtap validate --run SCENARIO.yaml` only makes (or goes on with) that scenario's run in the cache, without checks:
 a full-size case of many hours, run across several sittings (a run is kept every ten minutes and goes on from
 there when asked again; vtap_validate.kept_run). It prints the run's main figures; exit 1 when the engine stopped it.
+`vtap validate --kept` lists the runs kept in the cache: where each is, and whether a process is making it now.
 """
 from __future__ import annotations
 
@@ -37,6 +38,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--check", action="append", default=[], metavar="NAME", help="only this check (repeatable)")
     parser.add_argument("--run", action="append", default=[], metavar="SCENARIO", dest="run_only",
                         help="only make (or go on with) this scenario's run in the cache, no checks (repeatable)")
+    parser.add_argument("--kept", action="store_true",
+                        help="only list the runs kept in the cache (stopped or being made) and where they are")
     parser.add_argument("--threads", type=integer_at_least(0, "0 = all cores"), default=1,
                         help="engine threads per run (default 1)")
     parser.add_argument("--jobs", type=integer_at_least(1), default=1,
@@ -81,6 +84,12 @@ def run_scenarios(paths: list[str], args: argparse.Namespace) -> int:
 def run(args: argparse.Namespace) -> int:
     from vtap_validate.suite import run_suite
 
+    if args.kept:
+        from vtap_validate.kept_run import survey
+
+        lines = survey(pathlib.Path(args.cache))
+        print("\n".join(lines) if lines else f"vtap validate: no runs kept in {args.cache}")
+        return 0
     if args.run_only:  # (args.run is the subcommand's entry point)
         return run_scenarios(args.run_only, args)
     scenarios = pathlib.Path(args.scenarios)
