@@ -49,13 +49,19 @@ def describe(meta: Dict[str, Any]) -> str:
     return f"tapping, after tap {max(r['tap_index'] for r in taps['readings'])}" + (f" ({sim})" if sim else "")
 
 
+def _read(directory: pathlib.Path) -> Optional[Dict[str, Any]]:
+    path = pathlib.Path(directory) / RUN_FILE
+    return json.loads(path.read_text(encoding="utf-8")) if path.is_file() else None
+
+
+def _state_line(meta: Dict[str, Any]) -> str:
+    return f"{describe(meta)}; {meta['wall_time_s']:.0f} s of wall time spent"
+
+
 def status(directory: pathlib.Path) -> Optional[str]:
     """A kept run's state in a line ("tapping, after tap 3 (...); 5400 s of wall time spent"), None if none is kept."""
-    path = pathlib.Path(directory) / RUN_FILE
-    if not path.is_file():
-        return None
-    meta = json.loads(path.read_text(encoding="utf-8"))
-    return f"{describe(meta)}; {meta['wall_time_s']:.0f} s of wall time spent"
+    meta = _read(directory)
+    return _state_line(meta) if meta is not None else None
 
 
 class RunBusy(Exception):
@@ -84,10 +90,9 @@ def survey(cache_directory: pathlib.Path) -> List[str]:
     lines = []
     now = time.time()
     for directory in sorted((pathlib.Path(cache_directory) / "kept").glob("*")):
-        path = directory / RUN_FILE
-        if not path.is_file():
+        meta = _read(directory)
+        if meta is None:
             continue
-        meta = json.loads(path.read_text(encoding="utf-8"))
         held = busy(directory)
         who = {True: "being made now (its lock is held)", False: "stopped: asked again, it goes on",
                None: f"kept by code older than the lock: a process is probably making it if it was kept within "
@@ -95,8 +100,8 @@ def survey(cache_directory: pathlib.Path) -> List[str]:
         same = meta.get("engine_version") == engine_version() and meta.get("run_code") == run_code_version()
         code = "" if same else (f"; kept by other code (engine {meta.get('engine_version')}, run code "
                                 f"{meta.get('run_code')}): this code would start it again")
-        lines.append(f"{directory.name}: {describe(meta)}; {meta['wall_time_s']:.0f} s of wall time spent; last kept "
-                     f"{(now - path.stat().st_mtime) / 60.0:.0f} min ago; {who}{code}")
+        kept_ago_min = (now - (directory / RUN_FILE).stat().st_mtime) / 60.0
+        lines.append(f"{directory.name}: {_state_line(meta)}; last kept {kept_ago_min:.0f} min ago; {who}{code}")
     return lines
 
 
@@ -157,10 +162,9 @@ class KeptRun:
         from vtap_bringup.headless_run import TapsUnderWay
         from vtap_sim.experiment import BedState, Experiment, PourFinished
 
-        path = self.directory / RUN_FILE
-        if not path.is_file():
+        meta = _read(self.directory)
+        if meta is None:
             return None, ""
-        meta = json.loads(path.read_text(encoding="utf-8"))
         for what, now in (("scenario_yaml", self.scenario.to_yaml()), ("engine_version", engine_version()),
                           ("run_code", run_code_version())):
             if meta.get(what) != now:
