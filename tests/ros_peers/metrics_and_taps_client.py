@@ -4,8 +4,8 @@ import sys
 import time
 
 import rclpy
-from rclpy.action import ActionClient
 from rclpy.node import Node
+from vtap_bringup.action_client import TrackedActionClient
 from vtap_interfaces.action import RunTaps
 from vtap_interfaces.msg import PackingMetrics
 
@@ -24,7 +24,7 @@ def main() -> int:
         print(json.dumps({"error": "no PackingMetrics received"}), flush=True)
         return 1
 
-    client = ActionClient(node, RunTaps, "run_taps")
+    client = TrackedActionClient(node, RunTaps, "run_taps")
     if not client.wait_for_server(timeout_sec=TIMEOUT_S):
         print(json.dumps({"error": "RunTaps server not found"}), flush=True)
         return 1
@@ -36,7 +36,7 @@ def main() -> int:
     result_future = handle.get_result_async()
     rclpy.spin_until_future_complete(node, result_future, timeout_sec=TIMEOUT_S)
     result = result_future.result().result
-    # Feedback travels on its own topic and may still be queued when the result arrives: drain it.
+    # Feedback travels on its own topic and may still be on its way when the result arrives: drain it.
     drain_deadline = time.monotonic() + 5.0
     while len(feedback) < len(result.tap_index) and time.monotonic() < drain_deadline:
         rclpy.spin_once(node, timeout_sec=0.05)

@@ -6,7 +6,6 @@ import time
 
 import rclpy
 from diagnostic_msgs.msg import DiagnosticArray
-from rclpy.action import ActionClient
 from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock
@@ -14,6 +13,7 @@ from simulation_interfaces.action import SimulateSteps
 from simulation_interfaces.msg import SimulationState
 from simulation_interfaces.srv import (GetSimulationState, GetSimulatorFeatures, ResetSimulation,
                                        SetSimulationState, StepSimulation)
+from vtap_bringup.action_client import TrackedActionClient
 
 TIMEOUT_S = 60.0
 
@@ -30,7 +30,7 @@ class Peer:
             ("get_simulator_features", GetSimulatorFeatures), ("get_simulation_state", GetSimulationState),
             ("set_simulation_state", SetSimulationState), ("step_simulation", StepSimulation),
             ("reset_simulation", ResetSimulation)]}
-        self.steps = ActionClient(self.node, SimulateSteps, "simulate_steps")
+        self.steps = TrackedActionClient(self.node, SimulateSteps, "simulate_steps")
 
     def _on_clock(self, msg: Clock) -> None:
         self.clock_ns = msg.clock.sec * 1_000_000_000 + msg.clock.nanosec
