@@ -5,9 +5,11 @@
 # (runs/validate-cache) and say which code made them.
 #
 #   scripts/frozen_run.sh freeze                                   # HEAD and its engine -> runs/frozen/<commit>
-#   scripts/frozen_run.sh run <commit> <scenario.yaml> [threads]   # vtap validate --run from that copy (nice 5)
+#   scripts/frozen_run.sh run <commit> <scenario.yaml> [threads]   # vtap validate --run from that copy (nice 19)
 #   scripts/frozen_run.sh full <commit> <check> [threads]          # vtap validate --full --check <check> from it
 #
+# The runs go at nice 19: they take the cores only when nothing else wants them, so tests and CI beside a run of
+# many hours see an idle machine (at nice 5 a starved test client lost ROS feedback).
 # freeze needs a clean tree: it runs `make setup` first, so the engine it copies is the one HEAD's sources build.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -47,12 +49,12 @@ case "${1:-}" in
     run)
         [ $# -ge 3 ] || { echo "usage: scripts/frozen_run.sh run <commit> <scenario.yaml> [threads]" >&2; exit 2; }
         environment "$2"
-        exec nice -n 5 "$ROOT/.venv/bin/python" -m vtap_bringup.cli validate --cache runs/validate-cache \
+        exec nice -n 19 "$ROOT/.venv/bin/python" -m vtap_bringup.cli validate --cache runs/validate-cache \
             --run "$FROZEN_DIR/$3" --threads "${4:-2}" ;;
     full)
         [ $# -ge 3 ] || { echo "usage: scripts/frozen_run.sh full <commit> <check> [threads]" >&2; exit 2; }
         environment "$2"
-        exec nice -n 5 "$ROOT/.venv/bin/python" -m vtap_bringup.cli validate --full --check "$3" \
+        exec nice -n 19 "$ROOT/.venv/bin/python" -m vtap_bringup.cli validate --full --check "$3" \
             --scenarios "$FROZEN_DIR/scenarios" --cache runs/validate-cache --threads "${4:-2}" \
             -o "runs/validate-full-$3" ;;
     *) sed -n '2,11p' "$0" | sed 's/^# \{0,1\}//'; exit 2 ;;
