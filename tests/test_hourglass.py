@@ -378,3 +378,35 @@ def test_carry_series_moves_the_runs_of_another_engine_once_one_gives_the_same_s
     assert out["verified"] == [str((old / name / "seed_2").relative_to(tmp_path / "cache"))]
     assert not old.exists() and (new / name / "seed_2" / "summary.yaml").read_text() == summary
     assert yaml.safe_load((new / CARRIED_FILE).read_text())["because"] == "the change touches only X"
+
+
+def test_validation_series_runs_record_the_code_that_made_them(tmp_path):
+    # The runs `vtap validate` makes for a series say which code made their files (made_by.yaml); runs found in the
+    # cache keep what they say, and the checks' note counts the runs of this code, of other code, of none recorded.
+    from vtap_hourglass import validation
+    from vtap_validate.provenance import code_version
+    from vtap_validate.registry import QUICK, Context
+    from vtap_validate.run_cache import RunCache
+
+    name, _ = validation.SERIES[QUICK]["sweep"]
+    scenarios = tmp_path / "scenarios" / "hourglass"
+    scenarios.mkdir(parents=True)
+    small = tiny(**{"count: 300": "count: 120", "duration_s: 1.0": "duration_s: 0.06"})
+    (scenarios / f"{name}.yaml").write_text(small.replace("name: tiny_hourglass", f"name: {name}"))
+    ctx = Context(mode=QUICK, cache=RunCache(tmp_path / "cache", threads=1), scenarios_dir=tmp_path / "scenarios",
+                  out_dir=tmp_path / "out")
+    current = code_version(validation.HOURGLASS_RUN_CODE)
+    (summary,) = validation._series(ctx, "sweep")
+    made_by = pathlib.Path(summary["files"]["summary"]).parent / validation.MADE_BY_FILE
+    assert yaml.safe_load(made_by.read_text())["run_code"] == current == validation.run_code_of(summary)
+    assert validation.made_by_note([summary], "x").endswith(f"this page's is {current}; 1 of 1 runs were made by it")
+
+    made_by.write_text(yaml.safe_dump({"run_code": "0123456789ab"}))
+    (again,) = validation._series(ctx, "sweep")  # found in the cache: not run again, its record left as it was
+    assert validation.run_code_of(again) == "0123456789ab"
+    made_by.unlink()
+    note = validation.made_by_note([again, summary], "hourglass_beverloo")
+    assert "0 of 2 runs were made by it; 2 before runs recorded their code" in note
+    assert note.endswith("(`vtap validate --check hourglass_beverloo --no-reuse` runs them again)")
+    made_by.write_text(yaml.safe_dump({"run_code": "0123456789ab"}))
+    assert "; by other code: 0123456789ab (2) (`vtap validate" in validation.made_by_note([again, summary], "x")

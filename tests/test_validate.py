@@ -259,7 +259,7 @@ def test_a_run_records_the_python_code_that_made_it_and_a_reuse_says_when_it_was
     assert page.rstrip().endswith(f"| {current} |")
     # the digest is of the files RUN_CODE names: other files, another digest
     monkeypatch.setattr(provenance, "RUN_CODE", {"vtap_validate": ("radial.py",)})
-    assert provenance.run_code_version.__wrapped__() != current
+    assert provenance.run_code_version() != current
 
 
 def test_runs_side_by_side_give_the_records_one_at_a_time_gives(tmp_path):

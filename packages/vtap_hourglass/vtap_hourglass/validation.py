@@ -6,7 +6,9 @@ run is simulated once per scenario content and engine version: a series' runs ar
 <scenario>-<hash of the scenario's normal form and engine version>/<orifice>/seed_<n>/ and analysed again from their
 files afterwards (as `vtap hourglass --reanalyse` does), so a second `vtap validate` takes seconds. The seed count is
 not in the key: full mode's 20 seeds start from quick mode's 8. With --jobs the runs go side by side; a series stopped
-part way keeps its finished runs and the next `vtap validate` runs only the others (run_series with resume). The
+part way keeps its finished runs and the next `vtap validate` runs only the others (run_series with resume). Each run
+made here records the Python code that made its files beside them (made_by.yaml: HOURGLASS_RUN_CODE's digest, as
+vtap_validate records a tapped run's), not part of the key: the checks say how many runs other code made. The
 checks themselves are vtap_hourglass.checks (Beverloo C and k, steady flow, clogging).
 """
 from __future__ import annotations
@@ -19,7 +21,7 @@ from typing import Dict, List, Sequence
 from vtap_hourglass import checks
 from vtap_validate.comparison import Expectation, at_least, compare
 from vtap_validate.registry import FULL, QUICK, Check, Context, Outcome
-from vtap_validate.provenance import engine_version
+from vtap_validate.provenance import code_version, engine_version
 
 # Clogging seeds: with D0/d = 4 not jamming within the ~320 grains a run lets through (Zuriguel et al. 2005: the
 # mean avalanche grows steeply towards D0/d ~ 4.9), the pooled Wilson intervals can only part from 6 seeds per
@@ -27,6 +29,18 @@ from vtap_validate.provenance import engine_version
 # 0.09).
 SERIES = {QUICK: {"sweep": ("orifice_sweep", 1), "clogging": ("clogging", 8)},
           FULL: {"sweep": ("orifice_sweep_full", 1), "clogging": ("clogging", 20)}}
+
+# The Python code that makes a run's files (filling, opening, the discharge and its clog stop, turning the glass,
+# writing); the analysis is not in it: it is done again from the files on every read.
+HOURGLASS_RUN_CODE = {
+    "vtap_engine": None,
+    "vtap_scenario": None,
+    "vtap_sim": ("world_builder.py",),
+    "vtap_hourglass": ("runner.py", "glass.py", "filling.py", "opening.py", "reversal.py", "clogs.py", "outputs.py",
+                       "series.py"),
+}
+MADE_BY_FILE = "made_by.yaml"
+NOT_RECORDED = "not recorded"
 
 
 def series_directory(cache_directory: Path, name: str, scenario, engine: str = "") -> Path:
@@ -134,18 +148,52 @@ def carry_series(cache_directory: Path, scenarios_dir: Path, from_engine: str, b
 
 
 def _series(ctx: Context, which: str) -> List[Dict]:
-    """The run summaries of one series, simulated once per scenario content and engine version."""
-    from vtap_hourglass.series import StatusLines, run_series
+    """The run summaries of one series, simulated once per scenario content and engine version; the runs made now
+    record the code that made them (MADE_BY_FILE)."""
+    import yaml
+
+    from vtap_hourglass.series import StatusLines, finished_run, run_series, series_plan
     from vtap_scenario import load_hourglass
 
     name, seeds = SERIES[ctx.mode][which]
     scenario = load_hourglass(ctx.scenarios_dir / "hourglass" / f"{name}.yaml")
     out = series_directory(ctx.cache.directory, name, scenario)
+    plan = series_plan(scenario, seeds, out)
+    found = {run_dir for run, run_dir in plan if ctx.cache.reuse and finished_run(run, run_dir) is not None}
     # run_series says how many of the runs it found finished (with resume) and runs the others
     print(f"  hourglass: {name} ({len(scenario.sweep_points())} orifices x {seeds} seed(s)) in {out}", flush=True)
     # resumed: a series stopped part way keeps its finished runs (each run's directory is complete or absent)
-    return run_series(scenario, seeds=seeds, out_dir=out, threads=ctx.cache.threads, jobs=ctx.cache.jobs,
-                      resume=ctx.cache.reuse, progress=StatusLines(prefix="vtap validate: hourglass"))
+    summaries = run_series(scenario, seeds=seeds, out_dir=out, threads=ctx.cache.threads, jobs=ctx.cache.jobs,
+                           resume=ctx.cache.reuse, progress=StatusLines(prefix="vtap validate: hourglass"))
+    made_by = {"run_code": code_version(HOURGLASS_RUN_CODE), "engine_version": engine_version()}
+    for _, run_dir in plan:
+        if run_dir not in found:
+            (run_dir / MADE_BY_FILE).write_text(yaml.safe_dump(made_by), encoding="utf-8")
+    return summaries
+
+
+def run_code_of(summary: Dict) -> str:
+    """The code that made a series' run (MADE_BY_FILE beside its files), or NOT_RECORDED."""
+    import yaml
+
+    path = Path(summary["files"]["summary"]).parent / MADE_BY_FILE
+    return yaml.safe_load(path.read_text(encoding="utf-8"))["run_code"] if path.is_file() else NOT_RECORDED
+
+
+def made_by_note(summaries: Sequence[Dict], check: str) -> str:
+    """How many of the series' runs this code made, which other code made others, how many recorded none."""
+    current = code_version(HOURGLASS_RUN_CODE)
+    codes = [run_code_of(s) for s in summaries]
+    other = sorted({c for c in codes if c not in (current, NOT_RECORDED)})
+    text = (f"run code (vtap_hourglass.validation.HOURGLASS_RUN_CODE, recorded with each run, not part of its key): "
+            f"this page's is {current}; {codes.count(current)} of {len(codes)} runs were made by it")
+    if other:
+        text += "; by other code: " + ", ".join(f"{c} ({codes.count(c)})" for c in other)
+    if NOT_RECORDED in codes:
+        text += f"; {codes.count(NOT_RECORDED)} before runs recorded their code"
+    if codes.count(current) < len(codes):
+        text += f" (`vtap validate --check {check} --no-reuse` runs them again)"
+    return text
 
 
 def _comparison(result: checks.CheckResult, low: float, high: float):
@@ -168,7 +216,9 @@ def _beverloo(ctx: Context) -> Outcome:
     out.mkdir(parents=True, exist_ok=True)
     results = checks.beverloo_checks(summaries, out) + [checks.steady_flow_check(summaries, out)]
     # steady_flow_check: measured = the worst relative deviation, accepted up to its tolerance
-    return _outcome(results, [checks.C_RANGE, checks.K_RANGE, (0.0, checks.STEADY_TOLERANCE)])
+    outcome = _outcome(results, [checks.C_RANGE, checks.K_RANGE, (0.0, checks.STEADY_TOLERANCE)])
+    outcome.notes.append(made_by_note(summaries, "hourglass_beverloo"))
+    return outcome
 
 
 def _clogging(ctx: Context) -> Outcome:
@@ -179,6 +229,7 @@ def _clogging(ctx: Context) -> Outcome:
     outcome = Outcome()
     outcome.comparisons.append(clogging_comparison(checks.clog_split(summaries)))
     outcome.notes.append(avalanche_note(summaries))
+    outcome.notes.append(made_by_note(summaries, "hourglass_clogging"))
     if result.plot_path:
         outcome.plots.append(Path(result.plot_path))
     return outcome

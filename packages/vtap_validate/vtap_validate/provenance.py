@@ -6,6 +6,7 @@ import functools
 import hashlib
 import importlib
 import pathlib
+from typing import Mapping, Optional, Sequence
 
 
 def engine_version() -> str:
@@ -28,12 +29,22 @@ RUN_CODE = {
 }
 
 
-@functools.lru_cache(maxsize=None)  # the sources do not change while a process runs
 def run_code_version() -> str:
     """Digest of the Python sources of RUN_CODE as installed. Recorded with each run, not part of its key: a record
     made by other Python code is still reused (the key covers the scenario and the engine), and is marked as such."""
+    return code_version(RUN_CODE)
+
+
+def code_version(code: Mapping[str, Optional[Sequence[str]]]) -> str:
+    """Digest of the installed Python sources of `code` ({package: its modules, None = every module}), in RUN_CODE's
+    form: other workflows' runs (vtap_hourglass.validation) record theirs the same way."""
+    return _digest(tuple((package, None if modules is None else tuple(modules)) for package, modules in code.items()))
+
+
+@functools.lru_cache(maxsize=None)  # the sources do not change while a process runs
+def _digest(code: tuple) -> str:
     digest = hashlib.sha256()
-    for package, modules in RUN_CODE.items():
+    for package, modules in code:
         root = pathlib.Path(importlib.import_module(package).__file__).parent
         files = sorted(root.glob("*.py")) if modules is None else [root / m for m in modules]
         for f in files:
