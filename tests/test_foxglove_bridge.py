@@ -281,10 +281,18 @@ def test_a_websocket_client_decodes_a_run_and_the_particles_are_rate_limited(lab
 
 def test_a_client_that_comes_later_gets_the_latest_report_at_once(lab, bridge):
     """The tap report is latched (transient_local) for WebSocket clients too: a dashboard opened after the test."""
+    import vtap_scenario
     from rclpy.serialization import deserialize_message
+    from vtap_bringup.commands.run import _goal_from_scenario
     from vtap_interfaces.msg import TapReport
 
     url, proc, _ = bridge
+    # a test of its own: it makes the report it reads (tiny.yaml, a few seconds), whichever test ran before it
+    text = (REPO / "scenarios" / "tiny.yaml").read_text()
+    assert lab.load_scenario(yaml_text=text).accepted
+    assert lab.pour()[1].success
+    status, tapped = lab.run_taps(_goal_from_scenario(vtap_scenario.load_text(text)), timeout_s=300)
+    assert status == 4 and tapped.success, tapped.message
     early = FoxgloveWsClient(url, ["/vtap/tap_report"])
     late = None
     try:
