@@ -21,7 +21,7 @@ SEND_DELAY_S = 2.0    # the window in which the server's answer arrives (in-proc
 DISCOVERY_S = 1.0     # after wait_for_server, so that the server also sees the client's response reader
 TAPS = 7              # feedback messages of one RunTaps goal (the feedback reader keeps the last 10)
 GOAL_START_S = 0.5    # the server waits this long before its feedback: the client has its handle by then
-STARVED_S = 2.0       # the client does not spin for this long after asking for the result
+DELIVERY_S = 0.5      # after the server finished a goal: its feedback and result reach the starved client's readers
 
 
 class _SlowSend:
@@ -47,6 +47,7 @@ def server():
     rclpy.init(context=context)
     node = rclpy.create_node("race_test_server", context=context)
     answered = []
+    finished = threading.Event()  # the server has sent the last RunTaps goal's feedback and result
 
     def on_goal(_goal) -> GoalResponse:
         answered.append(time.monotonic())
@@ -62,6 +63,7 @@ def server():
             handle.publish_feedback(RunTaps.Feedback(tap_index=tap, taps_planned=TAPS))
             time.sleep(0.01)
         handle.succeed()
+        finished.set()
         return RunTaps.Result(success=True)
 
     ActionServer(node, Pour, "race_test/pour", execute_callback=execute, goal_callback=on_goal)
@@ -70,7 +72,7 @@ def server():
     executor.add_node(node)
     thread = threading.Thread(target=executor.spin, daemon=True)
     thread.start()
-    yield context, executor, answered
+    yield context, executor, answered, finished
     # the spin thread must be out of its wait before the context goes: a wait set built on a shut-down context
     # raises in that thread (seen once on the loaded machine, when 2 s were not enough for the executor to stop)
     executor.shutdown(timeout_sec=30.0)
@@ -81,7 +83,7 @@ def server():
 
 def _send_during_the_race(server, client_class):
     """(goal future done within 5 s after the send returned, the server answered while the send was held)."""
-    context, executor, answered = server
+    context, executor, answered, _ = server
     node = rclpy.create_node(f"race_test_client_{client_class.__name__}", context=context)
     executor.add_node(node)
     try:
@@ -116,9 +118,10 @@ def test_rclpy_s_own_client_still_drops_that_answer(server):
     assert not done, "rclpy's ActionClient kept the early answer: the installed rclpy is fixed"
 
 
-def _feedback_of_a_starved_client(client_class) -> tuple:
+def _feedback_of_a_starved_client(server, client_class) -> tuple:
     """(feedback tap indices received, whether the result arrived) by a client that only spins when it waits for
-    the goal's handle and, STARVED_S after asking, for the result."""
+    the goal's handle and, once the server has finished the goal, for the result."""
+    finished = server[3]
     context = rclpy.Context()
     rclpy.init(context=context)
     node = rclpy.create_node(f"starved_client_{client_class.__name__}", context=context)
@@ -134,12 +137,14 @@ def _feedback_of_a_starved_client(client_class) -> tuple:
         assert client.wait_for_server(timeout_sec=30.0), "the test's action server was not found"
         time.sleep(DISCOVERY_S)
         feedback = []
+        finished.clear()
         sent = client.send_goal_async(RunTaps.Goal(tap_count=TAPS),
                                       feedback_callback=lambda m: feedback.append(m.feedback.tap_index))
         spin_until(sent.done)
         assert sent.done() and sent.result().accepted, "the test's goal was not accepted"
         result = sent.result().get_result_async()
-        time.sleep(STARVED_S)
+        assert finished.wait(timeout=60.0), "the test's server did not finish the goal"
+        time.sleep(DELIVERY_S)
         spin_until(result.done)
         spin_until(lambda: False, timeout_s=0.5)  # anything still arriving would be handled (and dropped) now
         return feedback, result.done()
@@ -150,7 +155,7 @@ def _feedback_of_a_starved_client(client_class) -> tuple:
 
 
 def test_feedback_queued_when_the_result_arrives_reaches_the_callback_in_order(server):
-    feedback, finished = _feedback_of_a_starved_client(TrackedActionClient)
+    feedback, finished = _feedback_of_a_starved_client(server, TrackedActionClient)
     assert finished, "the goal's result never arrived"
     assert feedback == list(range(1, TAPS + 1))
 
@@ -158,6 +163,6 @@ def test_feedback_queued_when_the_result_arrives_reaches_the_callback_in_order(s
 def test_rclpy_s_own_client_still_drops_that_feedback(server):
     # Why TrackedActionClient takes the waiting feedback itself. If this fails, the installed rclpy keeps the goal's
     # feedback callback until its queued feedback is handled, and _take_waiting_feedback can go.
-    feedback, finished = _feedback_of_a_starved_client(ActionClient)
+    feedback, finished = _feedback_of_a_starved_client(server, ActionClient)
     assert finished, "the goal's result never arrived"
     assert len(feedback) < TAPS, "rclpy's ActionClient handed over all queued feedback: the installed rclpy is fixed"
