@@ -31,9 +31,14 @@
 # Those figures are of the engine before commit 30e95d9, which dropped the grains' wall-contact springs for one step
 # at each batch placement (fixed there); that run's taps, stopped after 3 of 12 (two threads, ~7 min per tap), read
 # apparent packing 0.6101 / 0.6122 / 0.6138 after 1 / 2 / 3 taps.
-# What to expect: hours here: the pour above, then 4.5 s of sim time of taps and rests at ~28 min per second on two
-# threads. A run is kept every ten minutes, so `vtap validate --run scenarios/table3_1_case2.yaml --threads 2` makes
-# it over several sittings.
+# Measured 2026-12-24 with the fixed engine (build 0.1.0+a5a00df00c599bef, code of commit 08b821e, seed 32, two
+# threads, in two sittings: resumed once after tap 2): settled after 2.691 s of sim time (0.439 s after the last
+# batch), 4628 s; poured bulk packing 0.6208, apparent 0.6017, largest overlap 9.2 %. Apparent packing 0.6110 / 0.6147
+# / 0.6172 / 0.6200 / 0.6225 after 1 / 3 / 5 / 8 / 12 taps; bulk packing after the 12 taps 0.6415 (paper 0.6434:
+# -0.0019); the largest overlap of the tapped bed 16.7 % of the smaller radius (the softened modulus: small grains
+# deep in the 0.3 m bed); 11116 s of wall time in all (the taps 3-7 min each beside other work).
+# What to expect: about 3 hours here on two threads (above). A run is kept every ten minutes, so `vtap validate --run
+# scenarios/table3_1_case2.yaml --threads 2` makes it over several sittings.
 # vtap validate --full runs it; --quick uses table3_1_case2_scaled. The paper reports 64.34 %; our figure is the bulk
 # packing fraction after the last tap (away from the wall, floor and surface), compared in docs/validation.md.
 name: table3_1_case2

@@ -486,8 +486,11 @@ def test_quick_table_3_1_shows_the_full_size_cases_the_cache_holds_without_runni
     assert "cases 3 and 4 at full size: vtap case 4 - case 3 = +0.0400 (paper +0.0179)" in outcome.notes
     # the cases the cache lacks: how to make them, and how far a run kept in the cache has got
     assert ("case 1 at full size: not in the run cache (`vtap validate --run scenarios/table3_1_case1.yaml` makes the "
-            "case's own bed, `vtap validate --full` all of them; hours, kept as they go)") in outcome.notes
-    assert any(n.startswith("case 3 at full size: 2 of its 3 beds not in the run cache") for n in outcome.notes)
+            "case's own bed, `vtap validate --full --check table_3_1` every bed of every case; hours, kept as they "
+            "go)") in outcome.notes
+    assert ("case 3 at full size: its own bed is in the run cache, 2 of its 2 seed beds are not "
+            "(table3_1_case3_seed34, table3_1_case3_seed35: `vtap validate --full --check table_3_1` makes them "
+            "with the other cases' beds; hours each, kept as they go)") in outcome.notes
     import json
 
     from vtap_validate import kept_run

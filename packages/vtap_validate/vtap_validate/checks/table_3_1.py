@@ -113,11 +113,16 @@ def _full_size_missing(ctx: Context, full: Dict[int, Tuple[object, dict, List[Tu
             continue
         kept = [f"{v.name}: {state}" for v in missing
                 if (state := kept_run.status(ctx.cache.kept_dir_for(v))) is not None]
-        what = ("not in the run cache" if s in missing else
-                f"{len(missing)} of its {1 + len(SEED_OFFSETS)} beds not in the run cache")
-        lines.append(f"case {case} at full size: {what} (`vtap validate --run scenarios/{s.name}.yaml` makes the "
-                     f"case's own bed, `vtap validate --full` all of them; hours, kept as they go)"
-                     + (f"; under way: {'; '.join(kept)}" if kept else ""))
+        under_way = f"; under way: {'; '.join(kept)}" if kept else ""
+        if s in missing:
+            lines.append(f"case {case} at full size: not in the run cache (`vtap validate --run "
+                         f"scenarios/{s.name}.yaml` makes the case's own bed, `vtap validate --full --check "
+                         f"table_3_1` every bed of every case; hours, kept as they go){under_way}")
+        else:
+            lines.append(f"case {case} at full size: its own bed is in the run cache, {len(missing)} of its "
+                         f"{len(SEED_OFFSETS)} seed beds are not ({', '.join(v.name for v in missing)}: `vtap validate "
+                         f"--full --check table_3_1` makes them with the other cases' beds; hours each, kept as they "
+                         f"go){under_way}")
     return lines
 
 
