@@ -246,14 +246,18 @@ def test_a_series_runs_side_by_side_and_a_stopped_one_resumes(tmp_path, capfd):
     shutil.move(second_dir, second_dir.with_name("seed_3.partial"))
     assert [e["seed"] for e in collect_run_summaries(tmp_path / "side")] == [2]
     kept = (first_dir / "summary.yaml").stat().st_mtime_ns
-    resumed = run_series(s, seeds=2, out_dir=tmp_path / "side", threads=1, jobs=2, resume=True)
+    written = []
+    resumed = run_series(s, seeds=2, out_dir=tmp_path / "side", threads=1, jobs=2, resume=True,
+                         on_run_done=written.append)
+    assert written == [second_dir]  # the run written now, not the one resumed
     err = capfd.readouterr().err
     assert "1/2 runs of tiny_hourglass already in" in err and "1/1 runs done" not in err  # one left: run here
     assert figures(resumed) == figures(alone)
     assert (first_dir / "summary.yaml").stat().st_mtime_ns == kept  # not run again
     assert (second_dir / "summary.yaml").is_file() and not second_dir.with_name("seed_3.partial").exists()
     # more seeds in the same directory: the two finished runs are kept, only the third is run
-    more = run_series(s, seeds=3, out_dir=tmp_path / "side", threads=1, resume=True)
+    more = run_series(s, seeds=3, out_dir=tmp_path / "side", threads=1, resume=True, on_run_done=written.append)
+    assert written == [second_dir, tmp_path / "side" / "tiny_hourglass" / "seed_4"]  # one at a time, too
     assert "2/3 runs of tiny_hourglass already in" in capfd.readouterr().err
     assert figures(more[:2]) == figures(alone) and [e["seed"] for e in more] == [2, 3, 4]
     assert (first_dir / "summary.yaml").stat().st_mtime_ns == kept

@@ -48,10 +48,12 @@ class ClogStat:
 
 def run_series(scenario: HourglassScenario, seeds: int = 1, out_dir: Path = Path("."), threads: int = 0,
                progress: Optional[RunProgress] = None, jobs: int = 1, resume: bool = False,
-               status: bool = True) -> List[Dict[str, Any]]:
+               status: bool = True, on_run_done: Optional[Callable[[Path], None]] = None) -> List[Dict[str, Any]]:
     """Run every (orifice, seed); returns the run summaries (analysis.summary) in run order. threads: the cores of
     one run (0 = all), shared by `jobs` runs side by side; progress is called for runs in this process, status
-    (stderr lines: runs reused, runs done, the workers' progress) is printed unless status is False."""
+    (stderr lines: runs reused, runs done, the workers' progress) is printed unless status is False; on_run_done is
+    called with each run's directory once it is written (not for the runs resumed), so that a stopped series leaves
+    no finished run without it."""
     if isinstance(seeds, bool) or not isinstance(seeds, int) or seeds < 1:
         raise ValueError(f"seeds = {seeds!r}; allowed: an integer >= 1")
     if isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1:
@@ -79,6 +81,8 @@ def run_series(scenario: HourglassScenario, seeds: int = 1, out_dir: Path = Path
         calls = [(s, run_dir, per_run, f"{s.name} seed {s.seed}", len(plan), i, status) for i, s, run_dir in todo]
         for k, (call, entry) in enumerate(side_by_side.as_completed(_run_in_worker, calls, workers), start=1):
             entries[todo[call][0]] = entry
+            if on_run_done is not None:
+                on_run_done(todo[call][2])
             if stream:
                 print(f"hourglass: {k}/{len(todo)} runs done ({entry['scenario']} seed {entry['seed']}, "
                       f"{entry['wall_time_s']:.0f} s)", file=stream, flush=True)
@@ -89,6 +93,8 @@ def run_series(scenario: HourglassScenario, seeds: int = 1, out_dir: Path = Path
                 def cb(phase: str, done: float, planned: float, _name: str = s.name or "", _i: int = index) -> None:
                     progress(_name, _i, len(plan), phase, done, planned)
             entries[index] = run_one(s, run_dir, threads, cb)
+            if on_run_done is not None:
+                on_run_done(run_dir)
     summaries = [entries[i] for i in sorted(entries)]
     write_series_tables(summaries, out_dir)
     return summaries

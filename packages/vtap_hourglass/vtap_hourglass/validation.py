@@ -152,23 +152,19 @@ def _series(ctx: Context, which: str) -> List[Dict]:
     record the code that made them (MADE_BY_FILE)."""
     import yaml
 
-    from vtap_hourglass.series import StatusLines, finished_run, run_series, series_plan
+    from vtap_hourglass.series import StatusLines, run_series
     from vtap_scenario import load_hourglass
 
     name, seeds = SERIES[ctx.mode][which]
     scenario = load_hourglass(ctx.scenarios_dir / "hourglass" / f"{name}.yaml")
     out = series_directory(ctx.cache.directory, name, scenario)
-    plan = series_plan(scenario, seeds, out)
-    found = {run_dir for run, run_dir in plan if ctx.cache.reuse and finished_run(run, run_dir) is not None}
     # run_series says how many of the runs it found finished (with resume) and runs the others
     print(f"  hourglass: {name} ({len(scenario.sweep_points())} orifices x {seeds} seed(s)) in {out}", flush=True)
+    made_by = yaml.safe_dump({"run_code": code_version(HOURGLASS_RUN_CODE), "engine_version": engine_version()})
     # resumed: a series stopped part way keeps its finished runs (each run's directory is complete or absent)
     summaries = run_series(scenario, seeds=seeds, out_dir=out, threads=ctx.cache.threads, jobs=ctx.cache.jobs,
-                           resume=ctx.cache.reuse, progress=StatusLines(prefix="vtap validate: hourglass"))
-    made_by = {"run_code": code_version(HOURGLASS_RUN_CODE), "engine_version": engine_version()}
-    for _, run_dir in plan:
-        if run_dir not in found:
-            (run_dir / MADE_BY_FILE).write_text(yaml.safe_dump(made_by), encoding="utf-8")
+                           resume=ctx.cache.reuse, progress=StatusLines(prefix="vtap validate: hourglass"),
+                           on_run_done=lambda run_dir: (run_dir / MADE_BY_FILE).write_text(made_by, encoding="utf-8"))
     return summaries
 
 
