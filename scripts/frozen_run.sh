@@ -57,5 +57,5 @@ case "${1:-}" in
         exec nice -n 19 "$ROOT/.venv/bin/python" -m vtap_bringup.cli validate --full --check "$3" \
             --scenarios "$FROZEN_DIR/scenarios" --cache runs/validate-cache --threads "${4:-2}" \
             -o "runs/validate-full-$3" ;;
-    *) sed -n '2,11p' "$0" | sed 's/^# \{0,1\}//'; exit 2 ;;
+    *) sed -n '2,13p' "$0" | sed 's/^# \{0,1\}//'; exit 2 ;;
 esac
