@@ -79,7 +79,8 @@ class ExperimentClient:
                 if time.monotonic() > deadline:
                     raise ClientError(f"{NAMESPACE}/{name} not found within {timeout_s:g} s (is `vtap up` running?)")
         # Seeing a server's request topic does not mean it sees our response topic yet (DDS discovers each pair on
-        # its own); a request sent in that gap is answered into the void. Give discovery a moment to finish.
+        # its own). vtap's nodes wait 2 s for that before answering (vtap_ros_util.service_profile); a node run
+        # with a profiles file of the user's may not, so give discovery a moment to finish as well.
         time.sleep(DISCOVERY_SETTLE_S)
 
     def nodes_present(self, timeout_s: float = 2.0) -> bool:

@@ -8,14 +8,18 @@ import rclpy
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 
+from vtap_ros_util.service_profile import use_service_profile
+
 N = TypeVar("N", bound=Node)
 
 
 @contextmanager
 def ros_node(make_node: Callable[[], N], args: Optional[List[str]] = None) -> Iterator[N]:
-    """rclpy.init, the node made by make_node, and on leaving the block (normally, Ctrl-C or an external shutdown:
-    the latter two end the block quietly) the node's stop() if it has one (its worker threads, an open recording),
-    destroy_node and rclpy.try_shutdown. An exception make_node raises reaches the caller after rclpy is shut down."""
+    """rclpy.init (with the Fast DDS profile of service_profile), the node made by make_node, and on leaving the
+    block (normally, Ctrl-C or an external shutdown: the latter two end the block quietly) the node's stop() if it
+    has one (its worker threads, an open recording), destroy_node and rclpy.try_shutdown. An exception make_node
+    raises reaches the caller after rclpy is shut down."""
+    use_service_profile()
     rclpy.init(args=args)
     node = None
     try:
