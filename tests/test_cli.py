@@ -1,4 +1,5 @@
 """The command line a newcomer uses first: `vtap --help`, `vtap doctor`, and `make demo`."""
+import os
 import pathlib
 import subprocess
 import sys
@@ -34,7 +35,17 @@ def test_doctor_passes_and_reports_versions():
         line = next(line for line in out.stdout.splitlines() if f" {name} " in line)
         assert line.startswith("ok"), line
     assert "rmw_fastrtps_cpp" in out.stdout
+    assert "the nodes' Fast DDS profiles: " in out.stdout  # which file gives the service responses their wait
     assert "CGAL" in out.stdout
+
+
+def test_doctor_names_a_profiles_file_that_does_not_exist(tmp_path):
+    env = dict(os.environ, FASTRTPS_DEFAULT_PROFILES_FILE=str(tmp_path / "lab_profiles.xml"))
+    out = subprocess.run([str(VTAP), "doctor"], capture_output=True, text=True, timeout=120, env=env)
+    assert out.returncode == 1, out.stdout + out.stderr
+    line = next(line for line in out.stdout.splitlines() if " rmw " in line)
+    assert line.startswith("FAIL"), line
+    assert f"FASTRTPS_DEFAULT_PROFILES_FILE={tmp_path}/lab_profiles.xml: no such file" in line
 
 
 def _make_demo(*args: str) -> subprocess.CompletedProcess:

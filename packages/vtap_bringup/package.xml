@@ -14,6 +14,7 @@
   <exec_depend>vtap_sim</exec_depend>
   <exec_depend>vtap_tapper</exec_depend>
   <exec_depend>vtap_hourglass</exec_depend>
+  <exec_depend>vtap_ros_util</exec_depend>  <!-- doctor reports the nodes' Fast DDS profiles file -->
 
   <test_depend>python3-pytest</test_depend>
 

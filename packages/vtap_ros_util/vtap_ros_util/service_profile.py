@@ -16,13 +16,19 @@ PROFILE_FILE = pathlib.Path(__file__).with_name("fastdds_service_profile.xml")
 PROFILES_ENV = "FASTRTPS_DEFAULT_PROFILES_FILE"  # the name Fast DDS 2.x (Jazzy's) reads
 
 
-def use_service_profile() -> Optional[str]:
-    """Point Fast DDS at PROFILE_FILE for this process and its children, unless the user chose a profiles file or
-    an RMW other than Fast DDS. Returns the profiles file Fast DDS will read (None: none, or another RMW)."""
+def nodes_profiles_file() -> Optional[str]:
+    """The profiles file Fast DDS will read in a vtap node started from this environment: the user's
+    (FASTRTPS_DEFAULT_PROFILES_FILE), else PROFILE_FILE; None for an RMW other than Fast DDS."""
     rmw = os.environ.get("RMW_IMPLEMENTATION", "rmw_fastrtps_cpp")
     if not rmw.startswith("rmw_fastrtps"):
         return None
-    if os.environ.get(PROFILES_ENV):
-        return os.environ[PROFILES_ENV]
-    os.environ[PROFILES_ENV] = str(PROFILE_FILE)
-    return str(PROFILE_FILE)
+    return os.environ.get(PROFILES_ENV) or str(PROFILE_FILE)
+
+
+def use_service_profile() -> Optional[str]:
+    """Point Fast DDS at nodes_profiles_file() for this process and its children (a no-op when the user named a
+    file, or for another RMW). Returns that file (None: another RMW)."""
+    chosen = nodes_profiles_file()
+    if chosen is not None:
+        os.environ[PROFILES_ENV] = chosen
+    return chosen

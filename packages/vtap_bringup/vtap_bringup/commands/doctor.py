@@ -8,6 +8,8 @@ import sys
 from dataclasses import dataclass
 from typing import Callable, List
 
+from vtap_ros_util.service_profile import PROFILE_FILE, nodes_profiles_file
+
 from vtap_bringup.commands import Command
 
 
@@ -52,6 +54,13 @@ def check_rmw() -> Check:
     finally:
         rclpy.shutdown(context=context)
     versions = f"{_dist_version('ros-rmw-fastrtps-cpp')}, Fast DDS {_dist_version('ros-fastrtps')}"
+    profiles = nodes_profiles_file()
+    if profiles == str(PROFILE_FILE):
+        versions += f"; the nodes' Fast DDS profiles: vtap's ({profiles}: service responses wait 2 s for discovery)"
+    elif profiles is not None:
+        if not os.path.isfile(profiles):
+            return Check("rmw", False, f"{rmw} {versions}; FASTRTPS_DEFAULT_PROFILES_FILE={profiles}: no such file")
+        versions += f"; the nodes' Fast DDS profiles: yours ({profiles}; give it a 'service' data_writer profile)"
     return Check("rmw", True, f"{rmw} {versions}")
 
 
@@ -115,7 +124,8 @@ def run(args: argparse.Namespace) -> int:
         print(f"{'ok  ' if r.ok else 'FAIL'} {r.name:<{width}}  {r.detail}")
     failed = [r.name for r in results if not r.ok]
     if failed:
-        print(f"vtap doctor: {len(failed)} check(s) failed: {', '.join(failed)}. Run `make setup` to (re)build.")
+        print(f"vtap doctor: {len(failed)} check(s) failed: {', '.join(failed)}; each line says why "
+              "(`make setup` (re)builds a missing or stale install).")
         return 1
     print("vtap doctor: all checks passed")
     return 0
