@@ -22,6 +22,9 @@
 # overlap of the tapped bed 5.0 % of the radius (the soft modulus under a 104 mm column). Seeds 34 and 35 (the
 # table_3_1 check's seed variants): 0.6234 and 0.6248; mean of the three beds 0.6242 +/- 0.0007 (sd), +0.0151. The
 # paper's case 3 is 1.8 points looser than its shallower case 4; ours are equal (case 4: 0.6249): not explained.
+# Made again 2026-12-24 with main 2328411 (`vtap validate --run scenarios/table3_1_case3.yaml --threads 2`, the
+# machine otherwise idle): 503 s, the same figures to the last digit printed. The lenses of overlapping grains count
+# 7.1e-05 of the tapped bulk packing twice (mean overlap 0.89 % of the smaller radius; vtap_validate.overlap).
 name: table3_1_case3
 description: >-
   Table 3-1 case 3 (full size): 4 mm spheres in a 100 mm cylinder, about 14k grains, tapped; paper: 60.91 %.

@@ -21,6 +21,10 @@
 # 4 / 8 / 12 taps (apparent 0.5692 -> 0.5945), against the paper's 62.70 %: -0.0024, inside the 0.02 band. Largest
 # overlap of the tapped bed 3.2 % of the radius. Seeds 35 and 36 (the table_3_1 check's seed variants): 0.6250 and
 # 0.6250; mean of the three beds 0.6249 +/- 0.0002 (sd), -0.0021.
+# Made again 2026-12-24 with main 2328411 (`vtap validate --run scenarios/table3_1_case4.yaml --threads 2`, the
+# machine otherwise idle): 371 s, the same figures to the last digit printed (results do not depend on the thread
+# count). The lenses of overlapping grains count 4.3e-05 of the tapped bulk packing twice (mean overlap 0.69 % of
+# the smaller radius; vtap_validate.overlap).
 name: table3_1_case4
 description: >-
   Table 3-1 case 4 (full size): 4 mm spheres in a 100 mm cylinder, about 10k grains, tapped; paper: 62.70 %.
