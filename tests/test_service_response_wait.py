@@ -22,6 +22,7 @@ from vtap_ros_util.service_profile import PROFILES_ENV
 
 NODE = "/vtap_tapper"
 GAP_S = 0.2  # between the unanswerable request and the probe: the former surely arrives first
+ATTEMPTS = 4  # the unanswerable client's request side is discovered like any other: a first request may find none
 
 
 def held_for_s(log_dir) -> float:
@@ -42,13 +43,17 @@ def held_for_s(log_dir) -> float:
         warm = probe.call_async(GetParameters.Request(names=["use_sim_time"]))  # the probe's own discovery done
         executor.spin_until_future_complete(warm, timeout_sec=30.0)
         assert warm.done(), "the tapper node did not answer a plain request"
-        start = time.monotonic()
-        never_matched.call_async(ListParameters.Request())
-        time.sleep(GAP_S)
-        answer = probe.call_async(GetParameters.Request(names=["use_sim_time"]))
-        executor.spin_until_future_complete(answer, timeout_sec=30.0)
-        assert answer.done(), "the probe was not answered within 30 s"
-        return time.monotonic() - start
+        for _ in range(ATTEMPTS):
+            start = time.monotonic()
+            never_matched.call_async(ListParameters.Request())
+            time.sleep(GAP_S)
+            answer = probe.call_async(GetParameters.Request(names=["use_sim_time"]))
+            executor.spin_until_future_complete(answer, timeout_sec=30.0)
+            assert answer.done(), "the probe was not answered within 30 s"
+            held = time.monotonic() - start
+            if held > GAP_S + 0.15:  # the request was held; else it was sent before its writer had matched: again
+                break
+        return held
     finally:
         executor.shutdown()
         node.destroy_node()
