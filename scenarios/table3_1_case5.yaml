@@ -30,7 +30,9 @@
 # 0.76 s of sim time after 85 min, not settled. Seed 36 (the table_3_1 check's seed variant; 5047 s beside other
 # runs): settled after 1.075 s, bulk 0.6505, apparent 0.5930. Seed 37 (2026-12-24, 5851 s beside another run):
 # settled after 1.147 s, bulk 0.6471, apparent 0.5927. Mean of the three beds 0.6491 +/- 0.0018 (sd), -0.0034
-# against the paper.
+# against the paper. Made again 2026-12-24 with main 2328411 (`vtap validate --run scenarios/table3_1_case5.yaml
+# --threads 2`, the machine otherwise idle): 1435 s, the same figures to the last digit printed; the lenses of
+# overlapping grains count 1.3e-07 of the bulk packing twice (mean overlap 0.017 % of the smaller radius).
 # The paper reports 65.25 % for the poured bed. `vtap validate --quick` lists this case's run when the run cache
 # holds it (`vtap validate --full` runs it).
 name: table3_1_case5
