@@ -37,7 +37,11 @@
 # / 0.6172 / 0.6200 / 0.6225 after 1 / 3 / 5 / 8 / 12 taps; bulk packing after the 12 taps 0.6415 (paper 0.6434:
 # -0.0019); the largest overlap of the tapped bed 16.7 % of the smaller radius (the softened modulus: small grains
 # deep in the 0.3 m bed); 11116 s of wall time in all (the taps 3-7 min each beside other work).
-# What to expect: about 3 hours here on two threads (above). A run is kept every ten minutes, so `vtap validate --run
+# Made again 2026-12-24 with main 2328411 (`vtap validate --run scenarios/table3_1_case2.yaml --threads 2`, the
+# machine otherwise idle): 3284 s in one sitting (pour 1051 s, taps ~2.5 min each), the same figures to the last digit
+# printed. The lenses of overlapping grains count 4.3e-04 of the tapped bulk packing twice (mean overlap 2.1 % of the
+# smaller radius; vtap_validate.overlap): the largest share of the five cases, still far inside the 0.02 band.
+# What to expect: about 1 hour here on two threads with the machine to itself, 3 beside other work (above). A run is kept every ten minutes, so `vtap validate --run
 # scenarios/table3_1_case2.yaml --threads 2` makes it over several sittings.
 # vtap validate --full runs it; --quick uses table3_1_case2_scaled. The paper reports 64.34 %; our figure is the bulk
 # packing fraction after the last tap (away from the wall, floor and surface), compared in docs/validation.md.
